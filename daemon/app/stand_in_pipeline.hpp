@@ -11,13 +11,14 @@
 #include <vector>
 
 #include "core/pose/pose_estimate.hpp"
+#include "core/preprocess/filter.hpp"
 #include "core/ring/spsc_ring.hpp"
 #include "core/scan/scan.hpp"
 
 namespace saloam::app::standin {
 
 enum class PipelineMode : std::uint8_t { kLockstep, kRealTime };
-enum class LabelKind : std::uint8_t { kNone, kWithMotion, kWithoutMotion };
+using LabelKind = preprocess::LabelKind;
 
 struct PipelineConfig {
   PipelineMode mode = PipelineMode::kRealTime;
