@@ -65,12 +65,51 @@ void RuleBasedLabeller::mark_outliers() {
   }
 }
 
+// The return of row r nearest in azimuth to `azimuth`, within one column of c; -1 if none.
+static std::int64_t nearest_in_row(const range_image::RangeImage& image, int r, int c, float azimuth) {
+  std::int64_t best = -1;
+  float best_d = 1e9F;
+  for (int dc = -1; dc <= 1; ++dc) {
+    for (std::uint32_t j : image.cell(r, image.wrap_column(c + dc))) {
+      const float d = std::fabs(image.azimuth(j) - azimuth);
+      if (d < best_d) {
+        best_d = d;
+        best = j;
+      }
+    }
+  }
+  return best;
+}
+
+void RuleBasedLabeller::release_feet() {
+  const FootConfig& c = config_.feet;
+  if (!c.enabled) return;
+  feet_.clear();
+  for (std::uint32_t i : image_.order()) {
+    if (!ground_result_.ground[i]) continue;
+    const int r = image_.row(i);
+    if (r + c.rings >= image_.rows()) continue;
+    std::uint32_t below = i;
+    bool wall = true;
+    for (int up = 1; up <= c.rings && wall; ++up) {
+      const std::int64_t j = nearest_in_row(image_, r + up, image_.column(i), image_.azimuth(i));
+      wall = j >= 0 && !ground_result_.ground[static_cast<std::size_t>(j)] &&
+             std::fabs(image_.range_xy(static_cast<std::uint32_t>(j)) - image_.range_xy(below)) < c.max_offset_m &&
+             image_.z(static_cast<std::uint32_t>(j)) > image_.z(below);
+      if (wall) below = static_cast<std::uint32_t>(j);
+    }
+    if (wall) feet_.push_back(i);
+  }
+  for (std::uint32_t i : feet_) ground_result_.ground[i] = 0;
+}
+
 void RuleBasedLabeller::label(const Scan& scan, std::vector<semantic::LabelWord>& out) {
   using namespace semantic;
   auto t = Clock::now();
   image_.build(scan, config_.range_image);
   timings_.range_image_ms = ms_since(t);
   ground_.segment(image_, ground_result_);
+  release_feet();
   timings_.ground_ms = ms_since(t);
 
   mark_outliers();

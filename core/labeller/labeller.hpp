@@ -29,6 +29,14 @@ struct OutlierConfig {
   int window_columns = 2;                ///< window: columns either side
 };
 
+/// Ground returns at the foot of a wall or a car body: the returns of the next two rings above
+/// stand on the same spot (a vertical surface rising from it) and are not ground.
+struct FootConfig {
+  bool enabled = true;
+  float max_offset_m = 0.05F;   ///< horizontal range of the returns above within this of the foot
+  int rings = 1;                ///< how many rings above must stand on it
+};
+
 /// Texture thresholds grow with range: the chord spans more surface and the noise grows.
 struct TextureConfig {
   float smooth_max_m = 0.012F;           ///< ring roughness below this (+ per metre): smooth surface
@@ -50,6 +58,7 @@ struct MixedSegmentConfig {
 struct LabellerConfig {
   range_image::RangeImageConfig range_image;
   ground::GroundConfig ground;
+  FootConfig feet;
   OutlierConfig outliers;
   RoughnessConfig roughness;
   TextureConfig texture;
@@ -87,6 +96,7 @@ class RuleBasedLabeller {
 
  private:
   void mark_outliers();
+  void release_feet();
 
   LabellerConfig config_;
   ground::GroundSegmenter ground_;
@@ -97,6 +107,7 @@ class RuleBasedLabeller {
   Clusters clusters_;
   std::vector<SegmentFeatures> features_;
   std::vector<std::uint8_t> outlier_;
+  std::vector<std::uint32_t> feet_;
   std::vector<std::uint8_t> mask_;
   std::vector<std::uint8_t> group_;
   std::vector<float> roughness_;

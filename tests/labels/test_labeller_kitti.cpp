@@ -32,8 +32,8 @@ struct Recorded {
   double ground_f1, precision, recall, building, vegetation, vehicle, pole_like, mean_iou;
 };
 constexpr Recorded kRecorded[2] = {
-    {99.16, 98.75, 99.58, 59.0, 50.7, 70.2, 29.6, 52.4},
-    {99.01, 98.48, 99.54, 58.9, 49.9, 68.1, 37.0, 53.5},
+    {99.28, 99.04, 99.53, 59.1, 51.2, 70.4, 29.7, 52.6},
+    {99.15, 98.81, 99.50, 59.0, 50.7, 68.4, 38.0, 54.0},
 };
 constexpr double kGroundMargin = 0.05;  // percentage points
 constexpr double kIouMargin = 0.5;

@@ -20,7 +20,7 @@ int run_kitti(const KittiOptions& o, const labeller::LabellerConfig& config) {
     throw std::runtime_error(fmt::format("--out '{}' must be an existing directory for {} scans", o.out, o.bins.size()));
   }
   labeller::RuleBasedLabeller labeller(config);
-  LabelSummary summary(o.per_scan);
+  LabelSummary summary(o.per_scan, o.confusion);
   std::vector<semantic::LabelWord> labels;
   for (std::size_t k = 0; k < o.bins.size(); ++k) {
     const fs::path bin = o.bins[k];

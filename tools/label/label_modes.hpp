@@ -14,6 +14,7 @@ struct KittiOptions {
   std::vector<std::string> truths;  ///< empty, or one .label per bin
   std::string out;                  ///< .label file (one scan) or directory
   bool per_scan = false;
+  bool confusion = false;
 };
 
 struct PcapOptions {
@@ -26,6 +27,7 @@ struct PcapOptions {
   std::string truth_sidecar;        ///< label sidecar to score against; empty = none
   std::string out;                  ///< directory: NNNNNN.label per scan
   bool per_scan = false;
+  bool confusion = false;
 };
 
 /// Both return the process exit code; they throw std::exception with a clear message on bad input.

@@ -27,6 +27,11 @@ void LabelSummary::add(const std::string& name, std::span<const semantic::LabelW
     return;
   }
   const semantic::LabelScore s = semantic::score_labels(truth, labels);
+  if (confusion_) {
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      ++confusion_counts_[semantic::semantic_id(truth[i])][semantic::semantic_id(labels[i])];
+    }
+  }
   if (per_scan_) fmt::print("{}: {}, {:.2f} ms\n", name, format_score(s), labeller_ms);
   precision_ += s.ground.precision_pct();
   recall_ += s.ground.recall_pct();
@@ -63,6 +68,18 @@ void LabelSummary::print() const {
                iou_scans_[c] ? iou_[c] / iou_scans_[c] : std::nan(""));
   }
   fmt::print(" | mIoU {:.1f}\n", miou_scans_ ? miou_ / miou_scans_ : std::nan(""));
+  if (!confusion_) return;
+  fmt::print("confusion: truth class (points): predicted classes with at least 1 % of them\n");
+  for (const auto& [truth, row] : confusion_counts_) {
+    std::size_t total = 0;
+    for (const auto& [predicted, count] : row) total += count;
+    fmt::print("  {:<20} {:>9}:", semantic::class_name(truth), total);
+    for (const auto& [predicted, count] : row) {
+      if (100 * count < total) continue;
+      fmt::print(" {} {:.0f}%", semantic::class_name(predicted), 100.0 * static_cast<double>(count) / static_cast<double>(total));
+    }
+    fmt::print("\n");
+  }
 }
 
 }  // namespace saloam::label_tool

@@ -16,7 +16,7 @@ namespace saloam::label_tool {
 
 class LabelSummary {
  public:
-  explicit LabelSummary(bool per_scan) : per_scan_(per_scan) {}
+  LabelSummary(bool per_scan, bool confusion) : per_scan_(per_scan), confusion_(confusion) {}
   /// One labelled scan; `truth` may be empty (no ground truth).
   void add(const std::string& name, std::span<const semantic::LabelWord> labels, double labeller_ms,
            std::span<const semantic::LabelWord> truth);
@@ -25,6 +25,8 @@ class LabelSummary {
 
  private:
   bool per_scan_;
+  bool confusion_;
+  std::map<std::uint16_t, std::map<std::uint16_t, std::size_t>> confusion_counts_;  ///< truth -> predicted
   std::map<std::uint16_t, std::size_t> counts_;
   std::size_t points_ = 0;
   std::vector<double> times_ms_;

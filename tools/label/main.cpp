@@ -45,6 +45,8 @@ int main(int argc, char** argv) {
   app.add_option("--sensor-height", sensor_height_m, "LiDAR height above the road, m (default 1.723, KITTI)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--per-scan", per_scan, "print one line per scan");
+  bool confusion = false;
+  app.add_flag("--confusion", confusion, "with ground truth: print which classes each true class was given");
   CLI11_PARSE(app, argc, argv);
 
   labeller::LabellerConfig config;
@@ -54,11 +56,13 @@ int main(int argc, char** argv) {
       if (pcap.model.empty() || pcap.calibration.empty()) throw std::runtime_error("--pcap needs --model and --calib");
       pcap.out = out;
       pcap.per_scan = per_scan;
+      pcap.confusion = confusion;
       return label_tool::run_pcap(pcap, config);
     }
     if (kitti.bins.empty()) throw std::runtime_error("give --bin FILE... or --pcap FILE (see --help)");
     kitti.out = out;
     kitti.per_scan = per_scan;
+    kitti.confusion = confusion;
     return label_tool::run_kitti(kitti, config);
   } catch (const std::exception& e) {
     fmt::print(stderr, "saloam-label: {}\n", e.what());

@@ -35,7 +35,7 @@ int run_pcap(const PcapOptions& o, const labeller::LabellerConfig& config) {
   if (!o.truth_sidecar.empty()) truth_source = std::make_unique<semantic::SidecarLabels>(o.truth_sidecar);
 
   labeller::RuleBasedLabeller labeller(config);
-  LabelSummary summary(o.per_scan);
+  LabelSummary summary(o.per_scan, o.confusion);
   std::vector<semantic::LabelWord> labels;
   semantic::ScanLabels truth;
   velodyne::ScanAssemblerConfig assembler_config;
