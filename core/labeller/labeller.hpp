@@ -29,8 +29,8 @@ struct OutlierConfig {
   int window_columns = 2;                ///< window: columns either side
 };
 
-/// Ground returns at the foot of a wall or a car body: the returns of the next two rings above
-/// stand on the same spot (a vertical surface rising from it) and are not ground.
+/// Ground returns at the foot of a wall or a car body: the returns of the next `rings` rings
+/// above stand on the same spot, higher (a vertical surface rising from it); they are not ground.
 struct FootConfig {
   bool enabled = true;
   float max_offset_m = 0.05F;   ///< horizontal range of the returns above within this of the foot

@@ -38,7 +38,7 @@ std::uint16_t classify_segment(const SegmentFeatures& f, const ClassifierConfig&
     return kPerson;
   }
   if (vertical_surface && (f.length_m > c.building_min_extent_m || f.height_max_m > c.building_min_top_m)) {
-    if (f.height_max_m < c.fence_max_top_m && f.width_m < c.fence_max_width_m && f.smooth_fraction < 0.3F) {
+    if (f.height_max_m < c.fence_max_top_m && f.width_m < c.fence_max_width_m && f.smooth_fraction < c.fence_max_smooth_fraction) {
       return kFence;
     }
     return kBuilding;

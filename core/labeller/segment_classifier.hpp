@@ -43,6 +43,7 @@ struct ClassifierConfig {
   float building_max_normal_z = 0.4F;    ///< |normal.z| of a vertical surface
   float fence_max_top_m = 2.0F;
   float fence_max_width_m = 0.6F;
+  float fence_max_smooth_fraction = 0.3F;  ///< a fence (mesh, slats) is not a smooth panel
 };
 
 /// SemanticKITTI id of a segment (never a ground class).
