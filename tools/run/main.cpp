@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -220,6 +221,10 @@ int run_all(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Per-scan buffers (decoded scans, labels: megabytes each) from mmap, always: glibc otherwise
+  // raises its mmap threshold after the first free and serves them from a heap that fragments,
+  // which shows up as slow RSS growth over a long run (the RSS figure is part of the summary).
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   CLI::App app{"Runs the whole S-ALOAM pipeline offline (as fast as it goes) on a KITTI sequence or a Velodyne "
                "capture, and writes the trajectories (TUM; KITTI camera frame with a calib.txt), per-scan timings "
                "(timings.csv), the map (map.pcd / map.ply) and a summary (summary.json).",
