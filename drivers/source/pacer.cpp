@@ -47,9 +47,12 @@ std::string ReplayRate::to_string() const {
 std::int64_t Pacer::due_ns(std::int64_t capture_ns) {
   if (!base_) base_ = Base{capture_ns, clock_->now_ns()};
   if (!rate_.paced()) return base_->wall_ns;
-  // Frames stamped before the base (a capture out of time order) are due at once.
+  // Frames stamped before the base (a capture out of time order) are due at once. A tiny
+  // factor can stretch a gap beyond int64 (converting that is undefined): it saturates at a
+  // far future that still leaves room for the wall time added to it.
+  constexpr double kFarFutureNs = 4e18;  // 127 years
   const double offset_ns = static_cast<double>(capture_ns - base_->capture_ns) / rate_.factor;
-  return base_->wall_ns + static_cast<std::int64_t>(std::max(0.0, offset_ns));
+  return base_->wall_ns + static_cast<std::int64_t>(std::clamp(offset_ns, 0.0, kFarFutureNs));
 }
 
 bool Pacer::wait(std::int64_t capture_ns, std::chrono::nanoseconds timeout) {
@@ -57,9 +60,9 @@ bool Pacer::wait(std::int64_t capture_ns, std::chrono::nanoseconds timeout) {
   if (!rate_.paced()) return true;
   const std::int64_t now = clock_->now_ns();
   if (due <= now) return true;
-  const std::int64_t limit = now + timeout.count();
-  if (due > limit) {
-    clock_->sleep_until_ns(limit);
+  // Compared as a difference: now + timeout would overflow for an unbounded timeout.
+  if (timeout.count() < due - now) {
+    clock_->sleep_until_ns(now + timeout.count());
     return false;
   }
   clock_->sleep_until_ns(due);

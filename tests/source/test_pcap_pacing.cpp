@@ -89,6 +89,26 @@ TEST(Pacer, TimeoutReturnsBeforeALongGap) {
   EXPECT_EQ(clock.now_ns() - t0, 450'000'000);
 }
 
+// Extreme but accepted inputs: a tiny factor makes a 1 s gap 1e21 ns long (beyond int64), and
+// an unbounded timeout must not overflow the deadline. Neither may turn "not yet" into "now".
+TEST(Pacer, HugeDelaysAndTimeoutsSaturateInsteadOfWrapping) {
+  for (const double factor : {1e-12, 1e-300, 5e-324}) {
+    FakeClock clock;
+    Pacer pacer(ReplayRate{factor}, clock);
+    const std::int64_t t0 = clock.now_ns();
+    ASSERT_TRUE(pacer.wait(0, 1s));
+    EXPECT_GT(pacer.due_ns(1'000'000'000), t0 + 1'000'000'000'000'000'000) << factor;
+    EXPECT_FALSE(pacer.wait(1'000'000'000, 10ms)) << factor;
+    EXPECT_EQ(clock.now_ns() - t0, 10'000'000) << factor;
+  }
+  FakeClock clock;
+  Pacer pacer(ReplayRate::capture(), clock);
+  const std::int64_t t0 = clock.now_ns();
+  ASSERT_TRUE(pacer.wait(0, std::chrono::nanoseconds::max()));
+  EXPECT_TRUE(pacer.wait(2'000'000'000, std::chrono::nanoseconds::max()));
+  EXPECT_EQ(clock.now_ns() - t0, 2'000'000'000);
+}
+
 TEST(Pacer, RestartStartsANewTimeBaseAndOldStampsAreDueAtOnce) {
   FakeClock clock;
   Pacer pacer(ReplayRate::capture(), clock);
