@@ -2,6 +2,7 @@
 // The one interface of every packet source (pcap replay, live UDP): the daemon, the pump and
 // the tools read Velodyne packets through it without knowing where they come from.
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <string>
@@ -23,13 +24,20 @@ class SourceError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The longest wait a read() honours: a day. Unbounded requests (milliseconds::max()) are cut
+/// to it before any conversion to nanoseconds, which would overflow.
+inline constexpr std::chrono::milliseconds kMaxReadTimeout = std::chrono::hours(24);
+inline std::chrono::milliseconds bounded_timeout(std::chrono::milliseconds timeout) {
+  return std::min(timeout, kMaxReadTimeout);
+}
+
 /// Sources count every frame/datagram they see into the PacketCounters they were given:
 /// received = delivered + not_udp + foreign_source.
 class PacketSource {
  public:
   virtual ~PacketSource() = default;
-  /// Delivers the next data packet, waiting at most `timeout`. Throws SourceError.
-  /// One thread only; never allocates.
+  /// Delivers the next data packet, waiting at most `timeout` (a longer timeout than
+  /// kMaxReadTimeout waits that long). Throws SourceError. One thread only; never allocates.
   virtual ReadResult read(velodyne::RawPacket& packet, std::chrono::milliseconds timeout) = 0;
   /// "pcap FILE" / "udp ADDR:PORT", for logs.
   virtual std::string describe() const = 0;

@@ -160,7 +160,7 @@ ReadResult PcapSource::read_datagram(CapturedDatagram& out, std::chrono::millise
       }
     }
   }
-  if (!pacer_.wait(pending_->stamp_ns, timeout)) return ReadResult::kNoData;
+  if (!pacer_.wait(pending_->stamp_ns, bounded_timeout(timeout))) return ReadResult::kNoData;
   out = *pending_;
   pending_.reset();
   if (delivered_this_pass_ == 0) first_stamp_ns_ = out.stamp_ns;

@@ -216,7 +216,7 @@ bool UdpSource::accepted(const velodyne::RawPacket& packet) const {
 
 ReadResult UdpSource::read(velodyne::RawPacket& packet, std::chrono::milliseconds timeout) {
   const std::int64_t deadline_ns =
-      clock_ns(CLOCK_MONOTONIC) + std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+      clock_ns(CLOCK_MONOTONIC) + std::chrono::duration_cast<std::chrono::nanoseconds>(bounded_timeout(timeout)).count();
   bool attempted = false;
   for (;;) {
     while (next_ < filled_) {

@@ -244,5 +244,17 @@ TEST(UdpSource, RefusesBadConfigurationsNamingTheProblem) {
   EXPECT_NE(error_of(zero_batch).find("batch_size 0"), std::string::npos);
 }
 
+// An unbounded timeout (milliseconds::max()) must not overflow the deadline arithmetic
+// (signed overflow: UBSan stops the asan build here before the fix).
+TEST(UdpSource, UnboundedTimeoutStillDelivers) {
+  velodyne::PacketCounters counters;
+  UdpSource source(loopback_config(), counters);
+  UdpSender sender;
+  ASSERT_TRUE(sender.send(source.local_endpoint(), numbered_payload(7)));
+  velodyne::RawPacket packet;
+  ASSERT_EQ(source.read(packet, std::chrono::milliseconds::max()), ReadResult::kPacket);
+  EXPECT_EQ(packet.size, 1206u);
+}
+
 }  // namespace
 }  // namespace saloam::source
