@@ -50,15 +50,42 @@ UdpSource::UdpSource(UdpSourceConfig config, velodyne::PacketCounters& counters)
   if (config_.receive_buffer_bytes <= 0) {
     throw SourceError(fmt::format("udp source: receive_buffer_bytes {} must be positive", config_.receive_buffer_bytes));
   }
+  // Every address is parsed before the socket exists, so that a bad one leaks nothing.
   const std::uint32_t bind_ipv4 = parse_address(config_.bind_address, "bind_address");
+  ip_mreq membership{};
+  if (!config_.multicast_group.empty()) {
+    membership.imr_multiaddr.s_addr = htonl(parse_address(config_.multicast_group, "multicast_group"));
+    membership.imr_interface.s_addr = htonl(parse_address(config_.multicast_interface, "multicast_interface"));
+  }
   local_ = {bind_ipv4, config_.port};
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
   if (fd_ < 0) throw SourceError(fmt::format("{}: socket: {}", describe(), std::strerror(errno)));
-  auto fail = [&](const std::string& call) {
-    const std::string message = fmt::format("{}: {}: {}", describe(), call, std::strerror(errno));
+  try {
+    configure_socket(bind_ipv4, membership);
+  } catch (...) {
+    // The destructor does not run for a constructor that throws.
     ::close(fd_);
     fd_ = -1;
-    throw SourceError(message);
+    throw;
+  }
+
+  const std::size_t n = config_.batch_size;
+  batch_.resize(n);
+  messages_.resize(n);
+  iovecs_.resize(n);
+  senders_.resize(n);
+  controls_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    iovecs_[i] = {batch_[i].payload.data(), batch_[i].payload.size()};
+    msghdr& header = messages_[i].msg_hdr;
+    header.msg_iov = &iovecs_[i];
+    header.msg_iovlen = 1;
+  }
+}
+
+void UdpSource::configure_socket(std::uint32_t bind_ipv4, const ip_mreq& membership) {
+  auto fail = [&](const std::string& call) {
+    throw SourceError(fmt::format("{}: {}: {}", describe(), call, std::strerror(errno)));
   };
   const int one = 1;
   if (config_.reuse_address && ::setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) != 0) {
@@ -87,27 +114,9 @@ UdpSource::UdpSource(UdpSourceConfig config, velodyne::PacketCounters& counters)
         describe(), rb.requested_bytes, rb.granted_bytes, rb.rmem_max_bytes, rb.requested_bytes);
     spdlog::warn("{}", warning_);
   }
-
-  if (!config_.multicast_group.empty()) {
-    ip_mreq request{};
-    request.imr_multiaddr.s_addr = htonl(parse_address(config_.multicast_group, "multicast_group"));
-    request.imr_interface.s_addr = htonl(parse_address(config_.multicast_interface, "multicast_interface"));
-    if (::setsockopt(fd_, IPPROTO_IP, IP_ADD_MEMBERSHIP, &request, sizeof request) != 0) {
-      fail(fmt::format("IP_ADD_MEMBERSHIP {} on interface {}", config_.multicast_group, config_.multicast_interface));
-    }
-  }
-
-  const std::size_t n = config_.batch_size;
-  batch_.resize(n);
-  messages_.resize(n);
-  iovecs_.resize(n);
-  senders_.resize(n);
-  controls_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    iovecs_[i] = {batch_[i].payload.data(), batch_[i].payload.size()};
-    msghdr& header = messages_[i].msg_hdr;
-    header.msg_iov = &iovecs_[i];
-    header.msg_iovlen = 1;
+  if (!config_.multicast_group.empty() &&
+      ::setsockopt(fd_, IPPROTO_IP, IP_ADD_MEMBERSHIP, &membership, sizeof membership) != 0) {
+    fail(fmt::format("IP_ADD_MEMBERSHIP {} on interface {}", config_.multicast_group, config_.multicast_interface));
   }
 }
 

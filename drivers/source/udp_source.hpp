@@ -73,6 +73,8 @@ class UdpSource final : public PacketSource {
   const UdpStats& stats() const { return stats_; }
 
  private:
+  // Options, bind and multicast join of the new socket; throws SourceError.
+  void configure_socket(std::uint32_t bind_ipv4, const ip_mreq& membership);
   void set_receive_buffer();
   // Waits until readable or `deadline_ns` (CLOCK_MONOTONIC); false on timeout.
   bool wait_readable(std::int64_t deadline_ns);

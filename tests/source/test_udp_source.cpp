@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <ctime>
+#include <filesystem>
 #include <thread>
 
 #include "drivers/source/udp_source.hpp"
@@ -254,6 +255,32 @@ TEST(UdpSource, UnboundedTimeoutStillDelivers) {
   velodyne::RawPacket packet;
   ASSERT_EQ(source.read(packet, std::chrono::milliseconds::max()), ReadResult::kPacket);
   EXPECT_EQ(packet.size, 1206u);
+}
+
+// A constructor that throws never runs the destructor: every failure after socket() must
+// close the socket itself (a daemon retrying a bad config would otherwise run out of fds).
+TEST(UdpSource, FailedConstructionClosesTheSocket) {
+  const auto open_fds = [] {
+    std::size_t n = 0;
+    for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) ++n;
+    return n;
+  };
+  velodyne::PacketCounters counters;
+  UdpSource taken(loopback_config(), counters);
+  UdpSourceConfig bad_group = loopback_config();
+  bad_group.multicast_group = "not-a-group";
+  UdpSourceConfig bad_interface = loopback_config();
+  bad_interface.multicast_group = "239.255.0.1";
+  bad_interface.multicast_interface = "nowhere";
+  UdpSourceConfig port_in_use = loopback_config();
+  port_in_use.port = taken.local_endpoint().port;
+  const std::size_t before = open_fds();
+  for (int i = 0; i < 10; ++i) {
+    for (const UdpSourceConfig* config : {&bad_group, &bad_interface, &port_in_use}) {
+      EXPECT_THROW({ UdpSource source(*config, counters); }, SourceError);
+    }
+  }
+  EXPECT_EQ(open_fds(), before);
 }
 
 }  // namespace
