@@ -58,17 +58,24 @@ void finalize_calibration(Calibration& cal, int expected_lasers) {
   }
   if (cal.lasers.empty()) throw CalibrationError(fmt::format("{}: no lasers", cal.source));
   const int n = cal.laser_count();
-  if (n > 64) throw CalibrationError(fmt::format("{}: {} lasers; at most 64 are supported", cal.source, n));
+  if (n > kMaxCalibrationLasers) {
+    throw CalibrationError(
+        fmt::format("{}: {} lasers; at most {} are supported", cal.source, n, kMaxCalibrationLasers));
+  }
 
-  // The ids must be exactly 0..N-1, N = the model's laser count when known.
+  // The ids must be exactly 0..N-1, N = the model's laser count when known. Ids are range
+  // checked before anything is sized by them: a stray id of 2e9 must not allocate 8 GB.
+  const int id_limit = expected_lasers > 0 ? expected_lasers : kMaxCalibrationLasers;
   int max_id = 0;
-  for (const LaserCalibration& l : cal.lasers) max_id = std::max(max_id, l.laser_id);
-  const int expected = expected_lasers > 0 ? expected_lasers : std::max(n, max_id + 1);
-  std::vector<int> line_of_id(static_cast<std::size_t>(std::max(expected, max_id + 1)), -1);
   for (const LaserCalibration& l : cal.lasers) {
-    if (l.laser_id < 0 || l.laser_id >= expected) {
-      throw CalibrationError(fmt::format("{}: laser_id {} is outside 0..{}", where(cal, l), l.laser_id, expected - 1));
+    if (l.laser_id < 0 || l.laser_id >= id_limit) {
+      throw CalibrationError(fmt::format("{}: laser_id {} is outside 0..{}", where(cal, l), l.laser_id, id_limit - 1));
     }
+    max_id = std::max(max_id, l.laser_id);
+  }
+  const int expected = expected_lasers > 0 ? expected_lasers : std::max(n, max_id + 1);
+  std::vector<int> line_of_id(static_cast<std::size_t>(expected), -1);
+  for (const LaserCalibration& l : cal.lasers) {
     int& seen = line_of_id[static_cast<std::size_t>(l.laser_id)];
     if (seen >= 0) {
       const std::string lines = l.source_line > 0 ? fmt::format(" (lines {} and {})", seen, l.source_line) : "";

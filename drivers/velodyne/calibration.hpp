@@ -49,6 +49,9 @@ struct Calibration {
   int laser_count() const { return static_cast<int>(lasers.size()); }
 };
 
+/// Most lasers of any supported model (the HDL-64E); laser ids are 0..63 at most.
+inline constexpr int kMaxCalibrationLasers = 64;
+
 /// Largest |vert_correction| / |rot_correction| accepted, in radians: no legacy Velodyne beam
 /// is steeper than 31 deg, while the same value in degrees is almost always above 0.6.
 inline constexpr double kMaxAngleRad = 0.6;

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <string>
 
 #include "drivers/velodyne/calibration.hpp"
@@ -58,8 +59,9 @@ LaserCalibration read_laser(const YAML::Node& node, const LaserContext& base) {
   LaserCalibration l;
   l.source_line = ctx.line;
   const double id = read_number(node, "laser_id", ctx, true, 0.0);
-  if (id != static_cast<double>(static_cast<int>(id))) {
-    throw CalibrationError(fmt::format("{}: laser_id {} is not an integer", ctx.describe(), id));
+  // Bounded before the cast: a double beyond int's range does not convert (undefined).
+  if (!(std::abs(id) <= 1e6) || id != std::floor(id)) {
+    throw CalibrationError(fmt::format("{}: laser_id {} is not an integer laser index", ctx.describe(), id));
   }
   l.laser_id = static_cast<int>(id);
   ctx.laser_id = l.laser_id;

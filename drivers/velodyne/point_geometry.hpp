@@ -39,7 +39,7 @@ struct Beam {
 
 /// Per-laser constants of the equations above, as the decoder's inner loop reads them.
 struct LaserTable {
-  static constexpr int kMaxLasers = 64;
+  static constexpr int kMaxLasers = kMaxCalibrationLasers;
   using Row = std::array<float, kMaxLasers>;
   Row cos_vert{}, sin_vert{}, cos_rot{}, sin_rot{};
   Row vert_offset_m{}, horiz_offset_m{}, dist_correction_m{};

@@ -192,6 +192,27 @@ TEST(CalibrationBadInput, DuplicateAndMissingFields) {
             std::string::npos);
 }
 
+// A laser id far outside any model must be refused by name, not sized into a table of that
+// many lasers (2e9 ids would allocate 8 GB) or cast from a double that does not fit an int.
+TEST(CalibrationBadInput, HugeLaserIdIsRefused) {
+  for (const char* id : {"2000000000", "1e20", "-3e12", "64"}) {
+    std::string text = small_yaml();
+    text = replaced(text, "laser_id: 1", std::string("laser_id: ") + id);
+    const std::string message = expect_error(text);
+    EXPECT_NE(message.find("bad.yaml"), std::string::npos) << id << ": " << message;
+    EXPECT_NE(message.find("laser"), std::string::npos) << id << ": " << message;
+    EXPECT_EQ(message.find("missing lasers"), std::string::npos) << id << ": " << message.substr(0, 200);
+  }
+  Calibration cal = parse_calibration_yaml(small_yaml(), "small.yaml");
+  cal.lasers[1].laser_id = 2'000'000'000;
+  try {
+    finalize_calibration(cal);
+    FAIL() << "accepted laser id 2e9";
+  } catch (const CalibrationError& e) {
+    EXPECT_NE(std::string(e.what()).find("laser_id 2000000000 is outside 0..63"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CalibrationBadInput, ModelLaserCountMismatch) {
   Calibration cal = parse_calibration_yaml(small_yaml(), "small.yaml");
   try {
