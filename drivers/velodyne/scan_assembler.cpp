@@ -61,26 +61,36 @@ void ScanAssembler::finish() { close(ScanCloseReason::kEndOfStream); }
 
 void ScanAssembler::push(const DecodedPacket& packet, PacketCounters& counters) {
   poll(packet.host_stamp_ns);
-  last_host_ns_ = packet.host_stamp_ns;
-  have_host_ = true;
 
   // Unwrap the hourly roll-over; anything else that is not a small forward step is a jump.
+  std::int64_t hours = hours_;
+  bool jump = false;
   if (have_stamp_) {
     std::int64_t step_us = static_cast<std::int64_t>(packet.device_stamp_us) - last_stamp_us_;
     if (step_us < -kHourUs / 2) {
-      ++hours_;
+      ++hours;
       step_us += kHourUs;
     }
-    if (step_us < 0 || step_us > static_cast<std::int64_t>(config_.max_time_gap_ms) * 1000) {
-      PacketCounters::bump(counters.time_jump);
-      close(ScanCloseReason::kTimeJump);
-      have_azimuth_ = false;
-    }
+    jump = step_us < 0 || step_us > static_cast<std::int64_t>(config_.max_time_gap_ms) * 1000;
   }
+  const std::int64_t origin_ns = (hours * kHourUs + packet.device_stamp_us) * kNsPerUs + packet.first_firing_offset_ns;
+  // A packet whose first firing is not after the last firing taken repeats device time: a
+  // datagram delivered twice, or stamps closer together than the firings they cover. Its points
+  // would land before the scan start or out of time order: drop it, count it, keep the scan.
+  if (have_stamp_ && !jump && packet.firing_count > 0 && origin_ns + packet.firings[0].time_offset_ns <= last_firing_ns_) {
+    PacketCounters::bump(counters.time_jump);
+    return;
+  }
+  last_host_ns_ = packet.host_stamp_ns;
+  have_host_ = true;
+  if (jump) {
+    PacketCounters::bump(counters.time_jump);
+    close(ScanCloseReason::kTimeJump);
+    have_azimuth_ = false;
+  }
+  hours_ = hours;
   have_stamp_ = true;
   last_stamp_us_ = packet.device_stamp_us;
-  const std::int64_t origin_ns =
-      (hours_ * kHourUs + packet.device_stamp_us) * kNsPerUs + packet.first_firing_offset_ns;
 
   bool counted = false;  // has this packet contributed a firing to the open scan?
   for (int f = 0; f < packet.firing_count; ++f) {

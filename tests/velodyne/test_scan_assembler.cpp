@@ -204,6 +204,61 @@ TEST(ScanAssembler, TimeJumpsAreCountedAndClose) {
   }
 }
 
+// A datagram delivered twice (same device stamp) must not append its firings again: they would
+// go before the scan start (time offsets wrapping to ~4.29 s) and cut a spurious scan. Packet 9
+// holds the cut (firing 56 = its firing 2), the worst place for a duplicate.
+TEST(ScanAssembler, DuplicatedPacketIsDroppedAndCounted) {
+  Stream stream;
+  Collector out;
+  ScanAssemblerConfig config;
+  config.emit_partial_scans = true;
+  ScanAssembler assembler(config, out.sink());
+  for (int p = 0; p < 10; ++p) assembler.push(stream.next(), stream.counters);
+  assembler.push(stream.decoded, stream.counters);  // packet 9 again
+  for (int p = 10; p < 800; ++p) assembler.push(stream.next(), stream.counters);
+  assembler.finish();
+  EXPECT_EQ(stream.counters.time_jump.load(), 1U);
+  ASSERT_EQ(out.scans.size(), 4U);  // cuts at firings 56, 2056 and 4056 only
+  std::uint64_t total = 0;
+  for (const Scan& scan : out.scans) {
+    total += scan.points.size();
+    EXPECT_LT(scan.duration_ns, 101'000'000U);
+    for (std::size_t i = 1; i < scan.points.size(); ++i) {
+      EXPECT_LE(scan.points[i].time_offset_ns, scan.duration_ns + 48'000U) << scan.sequence << " point " << i;
+    }
+  }
+  EXPECT_EQ(total, stream.decoded_points);  // every point once
+  EXPECT_EQ(out.scans[1].duration_ns, 1999U * 48'000U);
+}
+
+// Device time that advances by less than a packet lasts (stamps closer together than the
+// firings they cover) would put a packet's first firings before the previous packet's last:
+// out of order in time. Such a packet is dropped like a duplicate.
+TEST(ScanAssembler, OverlappingPacketIsDropped) {
+  Stream stream;
+  Collector out;
+  ScanAssemblerConfig config;
+  config.emit_partial_scans = true;
+  ScanAssembler assembler(config, out.sink());
+  for (int p = 0; p < 20; ++p) assembler.push(stream.next(), stream.counters);
+  stream.stamp_us -= 200;  // the next packet's first firing 200 us before this one's end
+  assembler.push(stream.next(), stream.counters);
+  EXPECT_EQ(stream.counters.time_jump.load(), 1U);
+  stream.stamp_us += 200;
+  for (int p = 21; p < 400; ++p) assembler.push(stream.next(), stream.counters);
+  assembler.finish();
+  EXPECT_EQ(stream.counters.time_jump.load(), 1U);
+  for (const Scan& scan : out.scans) {
+    for (std::size_t i = 1; i < scan.points.size(); ++i) {
+      const LidarPoint& a = scan.points[i - 1];
+      const LidarPoint& b = scan.points[i];
+      if (a.packet != b.packet) {
+        EXPECT_LT(a.time_offset_ns, b.time_offset_ns) << scan.sequence << " point " << i;
+      }
+    }
+  }
+}
+
 TEST(ScanAssembler, HourRollOverIsUnwrapped) {
   Stream stream;
   stream.stamp_us = kMicrosecondsPerHour - 150'000;  // the hour turns during the second scan
