@@ -14,6 +14,14 @@ namespace saloam::can {
 namespace {
 
 constexpr std::uint32_t kExtendedIdFlag = 0x80000000u;  // DBC marks extended ids with bit 31
+constexpr unsigned long kMaxStandardId = 0x7FF;
+
+// Bytes the E2E header of a profile occupies at offset 0 (CRC, then the counter).
+std::optional<unsigned> e2e_header_bytes(const std::string& profile) {
+  if (profile == "P01") return 2;  // CRC-8, counter in byte 1
+  if (profile == "P05") return 3;  // CRC-16, counter in byte 2
+  return std::nullopt;
+}
 
 }  // namespace
 
@@ -65,6 +73,7 @@ Dbc parse_dbc(std::string_view text, const std::string& source) {
       DbcMessage message;
       message.id = static_cast<std::uint32_t>(id);
       if (id & kExtendedIdFlag) fail("extended identifiers are not supported");
+      if (id > kMaxStandardId) fail(fmt::format("message id {} is not a standard 11-bit identifier (<= 2047)", id));
       message.name = name;
       message.size = size;
       if (size == 0 || size > 64) fail(fmt::format("message {}: size {} not in 1..64", message.name, size));
@@ -99,9 +108,11 @@ Dbc parse_dbc(std::string_view text, const std::string& source) {
       signal.is_signed = sign == '-';
       signal.factor = factor;
       signal.offset = offset;
-      if (length == 0 || length > 64 || start + length > current->size * 8)
-        fail(fmt::format("signal {}: bits {}..{} outside the {}-byte message", signal.name, start, start + length - 1,
-                         current->size));
+      // As a difference: start + length wraps for a start bit near 2^32.
+      const unsigned message_bits = current->size * 8;
+      if (length == 0 || length > 64 || start >= message_bits || length > message_bits - start)
+        fail(fmt::format("signal {}: bits {}..{} outside the {}-byte message", signal.name, start,
+                         std::uint64_t{start} + length - 1, current->size));
       current->signals.push_back(std::move(signal));
     } else if (trimmed.starts_with("BA_ ")) {
       // BA_ "<attribute>" BO_ <id> <value>;  (network and signal attributes are ignored)
@@ -123,6 +134,14 @@ Dbc parse_dbc(std::string_view text, const std::string& source) {
       if (attribute == "VFrameFormat") {
         message->fd = is_number && (number == 14 || number == 15);
       } else if (attribute == "E2E_Profile") {
+        if (!value.empty()) {
+          const auto header = e2e_header_bytes(value);
+          if (!header) fail(fmt::format("message {}: E2E_Profile '{}' is not P01 or P05", message->name, value));
+          if (message->size < *header) {
+            fail(fmt::format("message {}: {} bytes cannot hold the {}-byte {} header", message->name, message->size,
+                             *header, value));
+          }
+        }
         message->e2e_profile = value;
       } else if (attribute == "E2E_DataID") {
         if (!is_number || number < 0 || number > 0xFFFF) fail(fmt::format("E2E_DataID '{}' not in 0..65535", value));

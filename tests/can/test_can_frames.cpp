@@ -170,6 +170,14 @@ TEST(Dbc, RefusesBadInputNamingTheLine) {
       {"BO_ 768 X: 8 ECU\n\nBA_ \"E2E_DataID\" BO_ 769 5;\n", "unknown message id 769"},
       {"BO_ 768 X: 8 ECU\n\nBA_ \"E2E_DataID\" BO_ 768 70000;\n", "E2E_DataID"},
       {"BO_ 768 X: 8 ECU\nBO_ 768 Y: 8 ECU\n", "defined twice"},
+      // A start bit near 2^32 wrapped the bounds check and read ~512 MB past the payload.
+      {"BO_ 768 X: 8 ECU\n SG_ A : 4294967295|2@1+ (1,0) [0|1] \"\" ECU\n", "outside"},
+      {"BO_ 768 X: 8 ECU\n SG_ A : 4294967290|8@1+ (1,0) [0|1] \"\" ECU\n", "outside"},
+      {"BO_ 4000 X: 8 ECU\n", "standard"},
+      // The E2E header must fit the message: CRC + counter (P01: 2 bytes, P05: 3 bytes).
+      {"BO_ 768 X: 1 ECU\n\nBA_ \"E2E_Profile\" BO_ 768 \"P01\";\n", "P01"},
+      {"BO_ 768 X: 2 ECU\n\nBA_ \"E2E_Profile\" BO_ 768 \"P05\";\n", "P05"},
+      {"BO_ 768 X: 8 ECU\n\nBA_ \"E2E_Profile\" BO_ 768 \"P07\";\n", "P07"},
   };
   for (const auto& [text, expected] : cases) {
     try {
