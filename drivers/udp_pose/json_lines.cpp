@@ -2,6 +2,35 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
+namespace saloam::udp_pose {
+namespace {
+
+// A floating-point field: JSON has no NaN or infinity (fmt would print "nan", which no JSON
+// parser accepts), so a non-finite value, such as an unknown covariance, is written as null.
+template <typename T>
+struct JsonNumber {
+  T value;
+};
+template <typename T>
+JsonNumber<T> num(T value) {
+  return {value};
+}
+
+}  // namespace
+}  // namespace saloam::udp_pose
+
+template <typename T>
+struct fmt::formatter<saloam::udp_pose::JsonNumber<T>> {
+  constexpr auto parse(format_parse_context& context) { return context.begin(); }
+  template <typename Context>
+  auto format(const saloam::udp_pose::JsonNumber<T>& number, Context& context) const {
+    if (!std::isfinite(number.value)) return fmt::format_to(context.out(), "null");
+    return fmt::format_to(context.out(), "{}", number.value);
+  }
+};
+
 namespace saloam::udp_pose {
 namespace {
 
@@ -27,9 +56,10 @@ std::string_view format_pose_json(const PoseEstimate& pose, std::uint32_t sequen
       "{{\"type\":\"pose\",\"seq\":{},\"scan\":{},\"sensor_stamp_ns\":{},\"host_stamp_ns\":{},\"send_stamp_ns\":{},"
       "\"p_m\":[{},{},{}],\"q_wxyz\":[{},{},{},{}],\"v_mps\":[{},{},{}],\"w_radps\":[{},{},{}],"
       "\"cov_diag\":[{},{},{},{},{},{}],\"status\":{},\"degenerate_axes\":{},\"label_source\":\"{}\"}}\n",
-      sequence, pose.scan_sequence, pose.sensor_stamp_ns, pose.host_stamp_ns, send_stamp_ns, p.x(), p.y(), p.z(),
-      q.w(), q.x(), q.y(), q.z(), v.x(), v.y(), v.z(), w.x(), w.y(), w.z(), c[0], c[1], c[2], c[3], c[4], c[5],
-      pose.status, pose.degenerate_axes, to_string(pose.label_source));
+      sequence, pose.scan_sequence, pose.sensor_stamp_ns, pose.host_stamp_ns, send_stamp_ns, num(p.x()), num(p.y()),
+      num(p.z()), num(q.w()), num(q.x()), num(q.y()), num(q.z()), num(v.x()), num(v.y()), num(v.z()), num(w.x()),
+      num(w.y()), num(w.z()), num(c[0]), num(c[1]), num(c[2]), num(c[3]), num(c[4]), num(c[5]), pose.status,
+      pose.degenerate_axes, to_string(pose.label_source));
 }
 
 std::string_view format_status_json(const StatusReport& r, std::uint32_t sequence, JsonLineBuffer& buffer) {
@@ -41,7 +71,8 @@ std::string_view format_status_json(const StatusReport& r, std::uint32_t sequenc
       "\"odometry\":{},\"mapping\":{},\"publisher\":{}}},\"packets_total\":{},\"scans_total\":{},\"poses_total\":{},"
       "\"pose_status\":{},\"degenerate_axes\":{},\"label_source\":\"{}\",\"sensor_present\":{},\"can_open\":{},"
       "\"can_frames_sent\":{},\"can_frames_dropped\":{},\"udp_datagrams_sent\":{},\"udp_datagrams_dropped\":{}}}\n",
-      sequence, r.host_stamp_ns, r.packets_per_s, r.scans_per_s, r.latency_p50_ms, r.latency_p99_ms, d[0], d[1], d[2],
+      sequence, r.host_stamp_ns, num(r.packets_per_s), num(r.scans_per_s), num(r.latency_p50_ms),
+      num(r.latency_p99_ms), d[0], d[1], d[2],
       d[3], d[4], d[5], r.packets_total, r.scans_total, r.poses_total, r.pose_status, r.degenerate_axes,
       to_string(r.label_source), r.sensor_present, r.can_open, r.can_frames_sent, r.can_frames_dropped,
       r.udp_datagrams_sent, r.udp_datagrams_dropped);

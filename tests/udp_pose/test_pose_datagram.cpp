@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <limits>
+
 #include "drivers/udp_pose/json_lines.hpp"
 #include "drivers/udp_pose/le_bytes.hpp"
 #include "drivers/udp_pose/pose_datagram.hpp"
@@ -169,6 +171,28 @@ TEST(JsonLines, ParseAsJsonWithTheSameValues) {
   EXPECT_EQ(s["latency_p99_ms"].get<double>(), 27.5);
   EXPECT_EQ(s["sensor_present"], true);
   EXPECT_EQ(s["label_source"], "rules");
+}
+
+// JSON has no NaN: an unknown covariance (NaN, as the CAN packer also expects) or an undefined
+// latency must still give a line that parses, with null in its place.
+TEST(JsonLines, NonFiniteNumbersAreNull) {
+  PoseEstimate pose = test::scripted_pose(2).pose;
+  pose.covariance_diag[0] = std::numeric_limits<float>::quiet_NaN();
+  pose.covariance_diag[5] = std::numeric_limits<float>::infinity();
+  pose.v_world_mps.y() = -std::numeric_limits<double>::infinity();
+  JsonLineBuffer buffer;
+  const auto j = nlohmann::json::parse(format_pose_json(pose, 1, 2, buffer));
+  EXPECT_TRUE(j["cov_diag"][0].is_null());
+  EXPECT_TRUE(j["cov_diag"][5].is_null());
+  EXPECT_EQ(j["cov_diag"][1].get<float>(), pose.covariance_diag[1]);
+  EXPECT_TRUE(j["v_mps"][1].is_null());
+  EXPECT_EQ(j["v_mps"][0].get<double>(), pose.v_world_mps.x());
+
+  StatusReport report = sample_report();
+  report.latency_p50_ms = std::numeric_limits<float>::quiet_NaN();
+  const auto s = nlohmann::json::parse(format_status_json(report, 4, buffer));
+  EXPECT_TRUE(s["latency_p50_ms"].is_null());
+  EXPECT_EQ(s["latency_p99_ms"].get<double>(), 27.5);
 }
 
 }  // namespace
