@@ -12,9 +12,16 @@ std::string describe(const std::filesystem::path& path) { return "'" + path.stri
 
 template <typename T>
 std::vector<T> read_records(const std::filesystem::path& path, const char* what) {
+  // A directory opens like a file on Linux, and its "size" is no record count.
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    throw KittiFileError(std::string(what) + " file " + describe(path) + " is a directory");
+  }
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw KittiFileError("cannot open " + std::string(what) + " file " + describe(path));
-  const auto bytes = static_cast<std::size_t>(in.tellg());
+  const std::streamoff end = in.tellg();
+  if (end < 0) throw KittiFileError("cannot read the size of " + std::string(what) + " file " + describe(path));
+  const auto bytes = static_cast<std::size_t>(end);
   if (bytes % sizeof(T) != 0) {
     throw KittiFileError(std::string(what) + " file " + describe(path) + " has " + std::to_string(bytes) +
                          " bytes, not a multiple of the " + std::to_string(sizeof(T)) + "-byte record");
@@ -30,6 +37,7 @@ template <typename T>
 void write_records(const std::filesystem::path& path, const std::vector<T>& records, const char* what) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(records.data()), static_cast<std::streamsize>(records.size() * sizeof(T)));
+  out.close();  // a full disk shows only when the buffer is flushed
   if (!out) throw KittiFileError("cannot write " + std::string(what) + " file " + describe(path));
 }
 

@@ -102,6 +102,24 @@ TEST(KittiFiles, MalformedFilesAreRefused) {
   std::filesystem::remove_all(dir);
 }
 
+// A full disk shows only when the stream is flushed: a write that is not checked after close
+// loses the file silently. /dev/full fails every write with ENOSPC.
+TEST(KittiFiles, FullDiskAndDirectoriesAreErrors) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const std::vector<KittiPoint> one{{1.0F, 2.0F, 3.0F, 0.5F}};
+  EXPECT_THROW(write_velodyne_bin("/dev/full", one), KittiFileError);
+  EXPECT_THROW(write_label_file("/dev/full", {7u}), KittiFileError);
+  const auto dir = std::filesystem::temp_directory_path() / "saloam_test_kitti_dir";
+  std::filesystem::create_directories(dir);
+  try {
+    (void)read_velodyne_bin(dir);
+    ADD_FAILURE() << "read a directory as a scan";
+  } catch (const KittiFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("saloam_test_kitti_dir"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(SemanticClass, GroupsAndMotion) {
   using namespace semantic;
   EXPECT_EQ(semantic_id(make_label(kPole, 9)), kPole);

@@ -193,6 +193,16 @@ TEST_F(PointFiles, UnwritablePathsAreNamed) {
       EXPECT_NE(std::string(e.what()).find("no-such-dir"), std::string::npos) << e.what();
     }
   }
+  // A full disk shows only when the file is flushed; it must be an error in every format.
+  if (!std::filesystem::exists("/dev/full")) return;
+  for (PointFormat format : {PointFormat::kCsv, PointFormat::kPly, PointFormat::kPcd, PointFormat::kKitti}) {
+    try {
+      write_scan("/dev/full", scan_, format);
+      ADD_FAILURE() << "a full disk went unnoticed for " << to_string(format);
+    } catch (const PointFileError& e) {
+      EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(PointFormat, ParsesNamesAndExtensions) {
