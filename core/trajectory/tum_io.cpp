@@ -56,14 +56,16 @@ void write_tum(const Trajectory& trajectory, const std::filesystem::path& path) 
     throw FileError(fmt::format("{}: a TUM file needs stamps; the trajectory has none", path.string()));
   detail::OutputFile file(path);
   file.write("# stamp_s tx_m ty_m tz_m qx qy qz qw\n");
-  for (const auto& pose : trajectory.poses) {
-    Eigen::Quaterniond q(pose.T_world_sensor.linear());
-    if (q.w() < 0.0) q.coeffs() = -q.coeffs();
-    const Eigen::Vector3d t = pose.T_world_sensor.translation();
-    file.write(fmt::format("{} {} {} {} {} {} {} {}\n", detail::format_stamp(pose.stamp_ns), t.x(), t.y(), t.z(), q.x(),
-                           q.y(), q.z(), q.w()));
-  }
+  for (const auto& pose : trajectory.poses) file.write(tum_line(pose));
   file.close();
+}
+
+std::string tum_line(const StampedPose& pose) {
+  Eigen::Quaterniond q(pose.T_world_sensor.linear());
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+  const Eigen::Vector3d t = pose.T_world_sensor.translation();
+  return fmt::format("{} {} {} {} {} {} {} {}\n", detail::format_stamp(pose.stamp_ns), t.x(), t.y(), t.z(), q.x(),
+                     q.y(), q.z(), q.w());
 }
 
 }  // namespace saloam::trajectory

@@ -4,6 +4,7 @@
 // comment. Fields may be separated by spaces, tabs or commas.
 
 #include <filesystem>
+#include <string>
 
 #include "core/trajectory/trajectory.hpp"
 
@@ -14,8 +15,11 @@ namespace saloam::trajectory {
 Trajectory read_tum(const std::filesystem::path& path, SensorFrame frame = SensorFrame::kLidar,
                     const ReadConfig& config = {});
 
-/// Writes a TUM file: stamps with 9 decimals, the other numbers as the shortest text that
-/// reads back bit for bit; quaternion with qw >= 0. Needs has_stamps.
+/// One TUM line of `pose` with its newline: the stamp with 9 decimals, the other numbers as the
+/// shortest text that reads back bit for bit, the quaternion with qw >= 0.
+std::string tum_line(const StampedPose& pose);
+
+/// Writes a TUM file: a '#' header line, then tum_line() of every pose. Needs has_stamps.
 void write_tum(const Trajectory& trajectory, const std::filesystem::path& path);
 
 }  // namespace saloam::trajectory

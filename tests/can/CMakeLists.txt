@@ -3,4 +3,4 @@ saloam_add_test(test_can_frames SOURCES test_can_frames.cpp LIBS saloam_can LABE
 saloam_add_test(test_can_canmatrix SOURCES test_can_canmatrix.cpp LIBS saloam_can TIMEOUT 120)
 saloam_add_test(test_can_publisher SOURCES test_can_publisher.cpp LIBS saloam_can Threads::Threads LABELS asan tsan)
 saloam_add_benchmark(bench_output SOURCES bench_output.cpp LIBS saloam_can saloam_udp_pose)
-saloam_add_test(test_listen_candump SOURCES test_listen_candump.cpp LIBS saloam_can DEPENDS saloam-listen)
+saloam_add_test(test_listen_candump SOURCES test_listen_candump.cpp LIBS saloam_can saloam_trajectory DEPENDS saloam-listen)

@@ -10,6 +10,7 @@
 #include "drivers/can/candump_log.hpp"
 #include "drivers/can/e2e.hpp"
 #include "drivers/can/pose_frames.hpp"
+#include "core/trajectory/tum_io.hpp"
 #include "tests/can/scripted_poses.hpp"
 #include "tests/support/test_data.hpp"
 
@@ -21,7 +22,7 @@ struct Result {
   std::string output;
 };
 
-Result listen(const std::string& name, const std::vector<std::string>& lines) {
+Result listen(const std::string& name, const std::vector<std::string>& lines, const std::string& extra = "") {
   const auto dir = test::env_path("SALOAM_BUILD_DIR") / "tests" / "can" / "listen";
   std::filesystem::create_directories(dir);
   const auto log = dir / (name + ".log");
@@ -32,7 +33,7 @@ Result listen(const std::string& name, const std::vector<std::string>& lines) {
   }();
   Result result;
   std::FILE* pipe = ::popen((test::bin_file("saloam-listen").string() + " --candump " + log.string() +
-                             " --strict --quiet 2>&1").c_str(), "r");
+                             " --strict --quiet " + extra + " 2>&1").c_str(), "r");
   char buffer[512];
   while (std::fgets(buffer, sizeof(buffer), pipe)) result.output += buffer;
   const int status = ::pclose(pipe);
@@ -75,6 +76,31 @@ TEST(ListenCandump, EveryProblemIsCounted) {
   EXPECT_EQ(summary(r), "summary: poses=18 status=0 crc_errors=1 malformed=2 sequence_gaps=8 lost=8 out_of_order=0 "
                         "foreign=1 incomplete=1")
       << r.output;
+}
+
+// The TUM file must be one our own reader (and saloam-eval) accepts: a pose sent twice may
+// not repeat its stamp there. And a TUM file that cannot be written is a failure, not a
+// silently short trajectory.
+TEST(ListenCandump, TumTrajectoryIsReadableAndWriteErrorsFail) {
+  auto lines = classic_log(10);
+  const std::vector<std::string> pose4(lines.begin() + 4 * 7, lines.begin() + 5 * 7);
+  lines.insert(lines.begin() + 5 * 7, pose4.begin(), pose4.end());  // pose 4 logged twice
+  const auto tum = test::env_path("SALOAM_BUILD_DIR") / "tests" / "can" / "listen" / "twice.tum";
+  const auto r = listen("twice", lines, "--tum " + tum.string());
+  EXPECT_EQ(r.status, 1) << r.output;  // the copy is an out-of-order counter
+  const trajectory::Trajectory read = trajectory::read_tum(tum);
+  ASSERT_EQ(read.size(), 10U);
+  for (std::size_t i = 0; i < read.size(); ++i) {
+    const PoseEstimate& sent = test::scripted_pose(static_cast<int>(i)).pose;
+    // Classic CAN carries microseconds and millimetres.
+    EXPECT_NEAR(static_cast<double>(read.poses[i].stamp_ns - sent.sensor_stamp_ns), 0.0, 500.0) << i;
+    EXPECT_LT((read.poses[i].T_world_sensor.translation() - sent.T_world_lidar.translation()).norm(), 0.001) << i;
+  }
+  if (std::filesystem::exists("/dev/full")) {
+    const auto full = listen("full", classic_log(10), "--tum /dev/full");
+    EXPECT_EQ(full.status, 1) << full.output;
+    EXPECT_NE(full.output.find("--tum /dev/full: write failed"), std::string::npos) << full.output;
+  }
 }
 
 }  // namespace

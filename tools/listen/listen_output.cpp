@@ -1,12 +1,15 @@
 #include "tools/listen/listen_output.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "drivers/can/pose_frames.hpp"
+#include "core/trajectory/tum_io.hpp"
 #include "drivers/udp_pose/status_report.hpp"
 
 namespace saloam::listen {
@@ -26,10 +29,10 @@ std::uint64_t SequenceTracker::observe(std::uint64_t value) {
   return skipped;
 }
 
-ListenOutput::ListenOutput(bool quiet, const std::filesystem::path& tum_path) : quiet_(quiet) {
+ListenOutput::ListenOutput(bool quiet, const std::filesystem::path& tum_path) : quiet_(quiet), tum_path_(tum_path) {
   if (!tum_path.empty()) {
     tum_ = std::fopen(tum_path.c_str(), "w");
-    if (!tum_) throw std::runtime_error(fmt::format("--tum {}: cannot write", tum_path.string()));
+    if (!tum_) throw std::runtime_error(fmt::format("--tum {}: cannot write: {}", tum_path.string(), std::strerror(errno)));
   }
 }
 
@@ -40,14 +43,10 @@ ListenOutput::~ListenOutput() {
 void ListenOutput::pose(const char* source, std::uint64_t sequence, const PoseEstimate& pose) {
   ++totals.poses;
   const Eigen::Vector3d p = pose.T_world_lidar.translation();
-  Eigen::Quaterniond q(pose.T_world_lidar.rotation());
-  if (q.w() < 0) q.coeffs() = -q.coeffs();
-  if (tum_) {
+  if (tum_ && (!last_tum_stamp_ns_ || pose.sensor_stamp_ns > *last_tum_stamp_ns_)) {
     // TUM: time (s) tx ty tz qx qy qz qw, time = the sensor time of validity.
-    std::fprintf(tum_, "%lld.%09lld %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n",
-                 static_cast<long long>(pose.sensor_stamp_ns / 1'000'000'000),
-                 static_cast<long long>(pose.sensor_stamp_ns % 1'000'000'000), p.x(), p.y(), p.z(), q.x(), q.y(),
-                 q.z(), q.w());
+    std::fputs(trajectory::tum_line({pose.sensor_stamp_ns, pose.T_world_lidar}).c_str(), tum_);
+    last_tum_stamp_ns_ = pose.sensor_stamp_ns;
   }
   if (quiet_) return;
   const Eigen::Vector3d rpy = can::roll_pitch_yaw(pose.T_world_lidar.rotation()) * (180.0 / std::numbers::pi);
@@ -66,14 +65,23 @@ void ListenOutput::problem(const std::string& text) {
   if (problems_printed_++ < 100) fmt::print(stderr, "problem: {}\n", text);
 }
 
-void ListenOutput::summary() {
-  if (tum_) std::fflush(tum_);
+bool ListenOutput::finish() {
+  bool ok = true;
+  if (tum_) {
+    // A full disk shows at the flush: check it, or the trajectory is silently cut short.
+    const bool written = std::ferror(tum_) == 0 && std::fflush(tum_) == 0;
+    const int error = errno;
+    ok = std::fclose(tum_) == 0 && written;
+    tum_ = nullptr;
+    if (!ok) fmt::print(stderr, "saloam-listen: error: --tum {}: write failed: {}\n", tum_path_.string(), std::strerror(error));
+  }
   const auto& t = totals;
   fmt::print("summary: poses={} status={} crc_errors={} malformed={} sequence_gaps={} lost={} out_of_order={} "
              "foreign={} incomplete={}\n",
              t.poses, t.status, t.crc_errors, t.malformed, t.sequence_gaps, t.lost, t.out_of_order, t.foreign,
              t.incomplete);
   std::fflush(stdout);
+  return ok;
 }
 
 }  // namespace saloam::listen

@@ -52,17 +52,23 @@ class ListenOutput {
   ListenOutput(const ListenOutput&) = delete;
   ListenOutput& operator=(const ListenOutput&) = delete;
 
-  /// Prints a pose line (unless quiet) and appends it to the TUM file.
+  /// Prints a pose line (unless quiet) and appends it to the TUM file, unless its time is not
+  /// after the last pose written (a duplicate, or the FD copy of a classic pose): a TUM file
+  /// needs strictly increasing stamps.
   void pose(const char* source, std::uint64_t sequence, const PoseEstimate& pose);
   void line(const std::string& text);    ///< an informational line (unless quiet)
   void problem(const std::string& text); ///< always printed, to stderr, at most 100 times
-  void summary();
+  /// Closes the TUM file and prints the summary line. False (after saying why on stderr) if
+  /// the TUM file could not be written completely.
+  bool finish();
 
   Totals totals;
 
  private:
   bool quiet_;
+  std::filesystem::path tum_path_;
   std::FILE* tum_ = nullptr;
+  std::optional<std::int64_t> last_tum_stamp_ns_;
   std::uint64_t problems_printed_ = 0;
 };
 

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
                                             : can::load_dbc(dbc_path);
       ok = listen::check_candump(candump, dbc, out);
     }
-    out.summary();
+    if (!out.finish()) return 1;
     if (!ok) return 1;
     return strict && out.totals.problems() > 0 ? 1 : 0;
   } catch (const std::exception& error) {
