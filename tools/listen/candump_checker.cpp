@@ -81,7 +81,7 @@ int check_e2e(const can::DbcMessage& message, const can::CanFrame& frame, Listen
 bool check_candump(const std::filesystem::path& log, const can::Dbc& dbc, ListenOutput& out) {
   std::ifstream in(log);
   if (!in) {
-    fmt::print(stderr, "saloam-listen: --candump {}: cannot open\n", log.string());
+    fmt::print(stderr, "saloam-listen: error: --candump {}: cannot open\n", log.string());
     return false;
   }
   std::size_t classic_messages = 0;  // messages of one classic pose: the P01 messages of the DBC

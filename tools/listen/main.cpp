@@ -12,8 +12,9 @@
 
 int main(int argc, char** argv) {
   using namespace saloam;
-  CLI::App app{"saloam-listen: receive and check saloam's pose output (UDP datagrams or a candump -L log of the "
-               "CAN frames). Counts CRC failures, sequence gaps and alive-counter jumps; prints a summary line."};
+  CLI::App app{"Receives and checks saloam's pose output (UDP datagrams, or a candump -L log of the CAN frames): "
+               "counts CRC failures, sequence gaps and alive-counter jumps, prints a summary line.",
+               "saloam-listen"};
   listen::UdpListenOptions udp;
   std::uint16_t udp_port = 0;
   std::string candump;
@@ -41,7 +42,7 @@ int main(int argc, char** argv) {
   app.add_flag("--strict", strict, "exit 1 if any CRC, sequence, counter or format problem was seen");
   CLI11_PARSE(app, argc, argv);
   if (!udp_option->count() && !candump_option->count()) {
-    fmt::print(stderr, "saloam-listen: give --udp PORT or --candump FILE (see --help)\n");
+    fmt::print(stderr, "saloam-listen: error: give --udp PORT or --candump FILE (see --help)\n");
     return 2;
   }
   try {
@@ -59,7 +60,7 @@ int main(int argc, char** argv) {
     if (!ok) return 1;
     return strict && out.totals.problems() > 0 ? 1 : 0;
   } catch (const std::exception& error) {
-    fmt::print(stderr, "saloam-listen: {}\n", error.what());
+    fmt::print(stderr, "saloam-listen: error: {}\n", error.what());
     return 1;
   }
 }

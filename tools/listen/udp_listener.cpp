@@ -27,7 +27,7 @@ void on_signal(int) { g_stop = 1; }
 int open_socket(const UdpListenOptions& options, std::uint16_t port) {
   const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd < 0) {
-    fmt::print(stderr, "saloam-listen: socket: {}\n", std::strerror(errno));
+    fmt::print(stderr, "saloam-listen: error: socket: {}\n", std::strerror(errno));
     return -1;
   }
   const int on = 1;
@@ -37,12 +37,12 @@ int open_socket(const UdpListenOptions& options, std::uint16_t port) {
   address.sin_port = htons(port);
   const std::string& bind_to = options.group.empty() ? options.bind_address : options.group;
   if (::inet_pton(AF_INET, bind_to.c_str(), &address.sin_addr) != 1) {
-    fmt::print(stderr, "saloam-listen: '{}' is not an IPv4 address\n", bind_to);
+    fmt::print(stderr, "saloam-listen: error: '{}' is not an IPv4 address\n", bind_to);
     ::close(fd);
     return -1;
   }
   if (::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)) < 0) {
-    fmt::print(stderr, "saloam-listen: bind {}:{}: {}\n", bind_to, port, std::strerror(errno));
+    fmt::print(stderr, "saloam-listen: error: bind {}:{}: {}\n", bind_to, port, std::strerror(errno));
     ::close(fd);
     return -1;
   }
@@ -51,7 +51,7 @@ int open_socket(const UdpListenOptions& options, std::uint16_t port) {
     request.imr_multiaddr = address.sin_addr;
     ::inet_pton(AF_INET, options.bind_address.c_str(), &request.imr_interface);
     if (::setsockopt(fd, IPPROTO_IP, IP_ADD_MEMBERSHIP, &request, sizeof(request)) < 0) {
-      fmt::print(stderr, "saloam-listen: join multicast group {}: {}\n", options.group, std::strerror(errno));
+      fmt::print(stderr, "saloam-listen: error: join multicast group {}: {}\n", options.group, std::strerror(errno));
       ::close(fd);
       return -1;
     }
@@ -72,7 +72,10 @@ bool listen_udp(const UdpListenOptions& options, ListenOutput& out) {
   int status_fd = -1;
   if (options.status_port != 0) {
     status_fd = open_socket(options, options.status_port);
-    if (status_fd < 0) return false;
+    if (status_fd < 0) {
+      ::close(pose_fd);
+      return false;
+    }
     fds[nfds++] = {status_fd, POLLIN, 0};
   }
   // Always printed (also with --quiet): scripts wait for this line before they send.
@@ -145,7 +148,7 @@ bool listen_udp(const UdpListenOptions& options, ListenOutput& out) {
   ::close(pose_fd);
   if (status_fd >= 0) ::close(status_fd);
   if (timed_out) {
-    fmt::print(stderr, "saloam-listen: timeout after {} s with {} of {} poses\n", options.timeout_s,
+    fmt::print(stderr, "saloam-listen: error: timeout after {} s with {} of {} poses\n", options.timeout_s,
                out.totals.poses, options.count);
     return options.count == 0;
   }
