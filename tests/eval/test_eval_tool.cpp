@@ -187,6 +187,20 @@ TEST_F(EvalTool, RefusesBadInputWithAReason) {
   EXPECT_NE(run.output.find("no pose pairs"), std::string::npos) << run.output;
   run = run_tool(fmt::format("--ref {} --est {} --align bogus", path("gt.txt"), path("est.txt")));
   EXPECT_NE(run.exit_code, 0);
+  // A malformed or unusable --plot-size is refused by name, before any file is written.
+  for (const char* size : {"900x500junk", "0x0", "-900x500", "900", "100000x500"}) {
+    run = run_tool(fmt::format("--ref {} --est {} --plot {} --plot-size {}", path("gt.txt"), path("est.txt"),
+                               path("bad.png"), size));
+    EXPECT_EQ(run.exit_code, 1) << size << "\n" << run.output;
+    EXPECT_NE(run.output.find("--plot-size"), std::string::npos) << size << "\n" << run.output;
+    EXPECT_FALSE(std::filesystem::exists(dir_ / "bad.png")) << size;
+  }
+  // A JSON that cannot be written (full disk) is an error, not a silent loss.
+  if (std::filesystem::exists("/dev/full")) {
+    run = run_tool(fmt::format("--ref {} --est {} --json /dev/full", path("gt.txt"), path("est.txt")));
+    EXPECT_EQ(run.exit_code, 1) << run.output;
+    EXPECT_NE(run.output.find("cannot write the JSON"), std::string::npos) << run.output;
+  }
 }
 
 TEST_F(EvalTool, RealKittiSeq00) {

@@ -1,12 +1,14 @@
 // saloam-eval: an estimated trajectory against a reference, with evo's APE/RPE and the KITTI
 // devkit's relative error. Prints a table; optionally writes JSON with every figure and a PNG.
 
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -35,6 +37,28 @@ std::string detect_format(const std::string& path) {
       file.where(), fields.size()));
 }
 
+// "WIDTHxHEIGHT", both within what the layout and cairo can draw; checked before any work.
+saloam::eval_tool::PlotConfig parse_plot_size(const std::string& text) {
+  saloam::eval_tool::PlotConfig config;
+  const auto x = text.find('x');
+  const auto number = [&](std::string_view part, int& out) {
+    const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), out);
+    return ec == std::errc() && end == part.data() + part.size();
+  };
+  const std::string_view view(text);
+  if (x == std::string::npos || !number(view.substr(0, x), config.width_px) ||
+      !number(view.substr(x + 1), config.height_px)) {
+    throw std::invalid_argument(fmt::format("--plot-size '{}' is not WIDTHxHEIGHT (e.g. 1600x800)", text));
+  }
+  if (config.width_px < saloam::eval_tool::kMinPlotWidthPx || config.height_px < saloam::eval_tool::kMinPlotHeightPx ||
+      config.width_px > saloam::eval_tool::kMaxPlotSidePx || config.height_px > saloam::eval_tool::kMaxPlotSidePx) {
+    throw std::invalid_argument(fmt::format("--plot-size {}: width and height must be {}x{} to {}x{} pixels", text,
+                                            saloam::eval_tool::kMinPlotWidthPx, saloam::eval_tool::kMinPlotHeightPx,
+                                            saloam::eval_tool::kMaxPlotSidePx, saloam::eval_tool::kMaxPlotSidePx));
+  }
+  return config;
+}
+
 struct Input {
   std::string path, times, format, frame;
 };
@@ -60,11 +84,12 @@ Trajectory read_input(const Input& input) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "saloam-eval: evaluates an estimated trajectory against a reference (ground truth).\n"
+      "Evaluates an estimated trajectory against a reference (ground truth).\n"
       "APE and RPE as evo (evo_ape / evo_rpe), the KITTI odometry relative error as the KITTI devkit\n"
       "(segments of 100..800 m every 10 frames, on the unaligned estimate). KITTI pose files are in the\n"
       "camera (cam0) frame, TUM files are taken as LiDAR frame unless told otherwise; with --calib the\n"
-      "estimate is converted into the reference's frame (P = Tr E Tr^-1)."};
+      "estimate is converted into the reference's frame (P = Tr E Tr^-1).",
+      "saloam-eval"};
   Input ref, est;
   std::string format = "auto", times, calib, associate = "auto", align = "none", rpe_unit = "frames", json_path,
               plot_path;
@@ -120,10 +145,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    saloam::eval_tool::PlotConfig plot_config;
-    if (std::sscanf(plot_size.c_str(), "%dx%d", &plot_config.width_px, &plot_config.height_px) != 2) {
-      throw std::invalid_argument(fmt::format("--plot-size '{}' is not WIDTHxHEIGHT", plot_size));
-    }
+    const saloam::eval_tool::PlotConfig plot_config = parse_plot_size(plot_size);
     ref.format = format == "auto" ? detect_format(ref.path) : format;
     est.format = format == "auto" ? detect_format(est.path) : format;
     if (ref.format == "kitti" && ref.times.empty()) ref.times = times;
@@ -164,7 +186,8 @@ int main(int argc, char** argv) {
     if (!json_path.empty()) {
       std::ofstream out(json_path);
       out << saloam::eval_tool::to_json(evaluation, run).dump(2) << '\n';
-      if (!out) throw std::runtime_error(fmt::format("{}: cannot write the JSON", json_path));
+      out.close();  // a full disk shows only when the buffer is flushed
+      if (!out) throw std::runtime_error(fmt::format("--json {}: cannot write the JSON", json_path));
       fmt::print("wrote {}\n", json_path);
     }
     if (!plot_path.empty()) {

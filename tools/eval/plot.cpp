@@ -253,7 +253,12 @@ void draw_error_along_path(Context cr, const eval::Evaluation& evaluation, doubl
 
 void write_plot(const eval::Evaluation& evaluation, const RunInfo& run, const std::filesystem::path& path,
                 const PlotConfig& config) {
-  if (config.width_px < 400 || config.height_px < 300) throw std::runtime_error("plot size must be at least 400x300");
+  if (config.width_px < kMinPlotWidthPx || config.height_px < kMinPlotHeightPx || config.width_px > kMaxPlotSidePx ||
+      config.height_px > kMaxPlotSidePx) {
+    throw std::runtime_error(fmt::format("{}: plot size {}x{} is not within {}x{} .. {}x{}", path.string(),
+                                         config.width_px, config.height_px, kMinPlotWidthPx, kMinPlotHeightPx,
+                                         kMaxPlotSidePx, kMaxPlotSidePx));
+  }
   std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
       cairo_image_surface_create(CAIRO_FORMAT_RGB24, config.width_px, config.height_px), cairo_surface_destroy);
   std::unique_ptr<cairo_t, decltype(&cairo_destroy)> context(cairo_create(surface.get()), cairo_destroy);

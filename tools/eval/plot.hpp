@@ -10,6 +10,11 @@
 
 namespace saloam::eval_tool {
 
+/// Sizes the layout and cairo can draw (cairo's image surfaces end at 32767 pixels).
+inline constexpr int kMinPlotWidthPx = 400;
+inline constexpr int kMinPlotHeightPx = 300;
+inline constexpr int kMaxPlotSidePx = 16384;
+
 struct PlotConfig {
   int width_px = 1600;  ///< image width, pixels
   int height_px = 800;  ///< image height, pixels
