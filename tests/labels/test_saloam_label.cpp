@@ -87,6 +87,14 @@ TEST_F(SaloamLabel, KittiScanWithTruth) {
   EXPECT_NE(run.output.find("ms/scan"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("ground P"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("building"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("ground kinds"), std::string::npos) << run.output;
+  EXPECT_EQ(run.output.find("confusion:"), std::string::npos) << run.output;
+  // --confusion: one row per true class, e.g. the road's.
+  const ToolRun confusion =
+      saloam_label("--bin " + bin.string() + " --truth " + truth.string() + " --out " + out.string() + " --confusion");
+  ASSERT_EQ(confusion.exit_code, 0) << confusion.output;
+  EXPECT_NE(confusion.output.find("confusion:"), std::string::npos) << confusion.output;
+  EXPECT_NE(confusion.output.find("\n  road "), std::string::npos) << confusion.output;
 
   // A truth file of another scan is refused, naming it.
   SALOAM_REQUIRE_DATA(other, "semantickitti_seq00/sequences/00/labels/000001.label");
