@@ -61,6 +61,25 @@ std::filesystem::path sibling(const std::filesystem::path& pcap, const char* suf
   return p.string() + suffix;
 }
 
+// One line per decoded scan: its device stamp (s, Scan::device_stamp_ns: the first firing),
+// its duration (s, first to last firing), KITTI's reference fraction, and T_start_end (the
+// sensor at the last firing in the frame of the first) as tx ty tz qx qy qz qw.
+void write_motion_file(const std::filesystem::path& path, const std::vector<Scan>& decoded, const std::vector<Eigen::Isometry3d>& motion,
+                       double s_ref, bool redistorted) {
+  std::ofstream out(path);
+  out << "# saloam-kitti2pcap sweep motion" << (redistorted ? "" : " (none: --no-redistort, the points are KITTI's as compensated)")
+      << "\n# stamp_s duration_s ref_fraction tx ty tz qx qy qz qw   (T_start_end; deskew with it, then move to the pose at ref_fraction)\n";
+  char line[256];
+  for (std::size_t s = 0; s < decoded.size(); ++s) {
+    const Eigen::Quaterniond q(motion[s].rotation());
+    const Eigen::Vector3d& t = motion[s].translation();
+    std::snprintf(line, sizeof(line), "%.9f %.9f %.3f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", static_cast<double>(decoded[s].device_stamp_ns) * 1e-9,
+                  static_cast<double>(decoded[s].duration_ns) * 1e-9, s_ref, t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+    out << line;
+  }
+  if (!out) throw std::invalid_argument(path.string() + ": cannot write");
+}
+
 }  // namespace
 
 ScanReport ConvertReport::total() const {
@@ -77,6 +96,11 @@ ScanReport ConvertReport::total() const {
     t.firings += s.firings;
     t.packets += s.packets;
     t.worst_m = std::max(t.worst_m, s.worst_m);
+    t.raw_within_1cm += s.raw_within_1cm;
+    t.raw_within_2cm += s.raw_within_2cm;
+    t.raw_within_5cm += s.raw_within_5cm;
+    t.raw_worst_m = std::max(t.raw_worst_m, s.raw_worst_m);
+    t.worst_fraction_error = std::max(t.worst_fraction_error, s.worst_fraction_error);
   }
   return t;
 }
@@ -87,7 +111,21 @@ ConvertReport convert(const ConvertConfig& config) {
   std::vector<LinedScan> scans;
   for (const auto& f : files) scans.push_back(split_lines(kitti::read_velodyne_bin(f)));
   const std::vector<double> times = scan_times(config, scans.size());
-  const CalibrationFit fit = fit_calibration(scans);
+  const double s_ref = config.sweep.ref_fraction;
+
+  // 1. The sweeps' motion, jointly with the lasers' cones; then the re-distorted points
+  // (at the sweep fraction of their azimuth) and the calibration fitted to them.
+  CalibrationFit fit = fit_calibration(scans);
+  std::vector<Eigen::Isometry3d> motion(scans.size(), Eigen::Isometry3d::Identity());
+  std::vector<LinedScan> raw = scans;
+  if (config.redistort) {
+    report.motion_fit = fit_motion(scans, fit, config.sweep, config.motion);
+    for (std::size_t s = 0; s < scans.size(); ++s) {
+      motion[s] = report.motion_fit.scans[s].T_start_end;
+      raw[s] = redistort_scan(scans[s], motion[s], config.sweep);
+    }
+    fit = fit_calibration(raw);
+  }
   report.firing_step_deg = fit.firing_step_deg;
   report.lasers = fit.lasers;
   report.calibration = sibling(config.pcap, ".calib.yaml");
@@ -101,7 +139,48 @@ ConvertReport convert(const ConvertConfig& config) {
   const velodyne::Calibration calibration = velodyne::load_calibration(report.calibration);
   const velodyne::SensorGeometry geometry(calibration);
   velodyne::PacketEncoder encoder(velodyne::Model::kHdl64eS2, velodyne::ReturnMode::kStrongest, calibration);
-  const ScanPacker packer(geometry, encoder.schedule(), config.packer);
+  const velodyne::FiringSchedule& schedule = encoder.schedule();
+  const ScanPacker packer(geometry, schedule, config.packer);
+  const auto per_packet = static_cast<std::size_t>(encoder.firings_per_packet());
+
+  // 2. Firings in azimuth order; packet stamps from the azimuth of their first firing over the
+  // scan's interval (times.txt), as the turning sensor would send them; then every point
+  // re-distorted again at the sweep fraction the decoder will give it (its channel's time
+  // over the scan's first-to-last firing time, as core/preprocess computes it) and rewritten.
+  std::vector<PackedScan> packed;
+  std::vector<std::vector<std::int64_t>> stamps(scans.size());
+  std::vector<std::vector<double>> fraction(scans.size());
+  std::int64_t last_stamp_ns = config.start_device_ns - 1'000'000;
+  for (std::size_t s = 0; s < scans.size(); ++s) {
+    packed.push_back(packer.pack(raw[s]));
+    PackedScan& p = packed.back();
+    const std::size_t packets = p.firings.size() / per_packet;
+    const double interval_ns = 1e9 * (s + 1 < scans.size() ? times[s + 1] - times[s] : 0.1);
+    for (std::size_t k = 0; k < packets; ++k) {
+      const double key = std::fmod(p.firings[k * per_packet].azimuth_cdeg + 36000.0 - config.packer.cut_azimuth_cdeg, 36000.0);
+      const auto ns = config.start_device_ns + static_cast<std::int64_t>(times[s] * 1e9 + key / 36000.0 * interval_ns);
+      last_stamp_ns = std::max(ns / 1000 * 1000, last_stamp_ns + 1000);
+      stamps[s].push_back(last_stamp_ns);
+    }
+    const double duration_ns = static_cast<double>(stamps[s].back() - stamps[s].front()) +
+                               static_cast<double>(schedule.firing_period_ns() * (per_packet - 1));
+    fraction[s].assign(p.point_slot.size(), 0.0);
+    for (std::size_t i = 0; i < p.point_slot.size(); ++i) {
+      if (p.point_slot[i] < 0) continue;
+      const auto slot = static_cast<std::size_t>(p.point_slot[i]);
+      const auto offset_ns = static_cast<double>(stamps[s][slot / 384] - stamps[s].front()) +
+                             static_cast<double>(schedule.channel(static_cast<int>(slot % 384 / 32), static_cast<int>(slot % 32)).time_offset_ns);
+      fraction[s][i] = duration_ns > 0.0 ? offset_ns / duration_ns : 1.0;
+      const auto& q = scans[s].points[i];
+      const Eigen::Vector3d r = redistort(motion[s], s_ref, Eigen::Vector3d(q.x_m, q.y_m, q.z_m), fraction[s][i]);
+      raw[s].points[i].x_m = static_cast<float>(r.x());
+      raw[s].points[i].y_m = static_cast<float>(r.y());
+      raw[s].points[i].z_m = static_cast<float>(r.z());
+    }
+    if (config.redistort) packer.rewrite(raw[s], p);
+  }
+
+  // 3. The pcap, decoded again as it is written.
   velodyne::Decoder decoder(velodyne::Model::kHdl64eS2, velodyne::ReturnMode::kStrongest, calibration);
   velodyne::ScanAssemblerConfig assembler_config;
   assembler_config.cut_azimuth_cdeg = config.packer.cut_azimuth_cdeg;
@@ -110,39 +189,24 @@ ConvertReport convert(const ConvertConfig& config) {
   velodyne::PacketCounters counters;
   source::PcapWriter pcap(config.pcap);
   const source::UdpEndpoint from{0xC0A801C9, 2368}, to{0xFFFFFFFF, 2368};
-  velodyne::RawPacket raw;
+  velodyne::RawPacket packet;
   auto decoded_packet = std::make_unique<velodyne::DecodedPacket>();
-  std::int64_t last_stamp_ns = config.start_device_ns - 1'000'000;
   auto emit = [&](std::span<const velodyne::FiringData> firings, std::int64_t device_ns) {
-    device_ns = std::max(device_ns / 1000 * 1000, last_stamp_ns + 1000);
-    last_stamp_ns = device_ns;
-    encoder.encode(firings, static_cast<std::uint32_t>((device_ns / 1000) % velodyne::kMicrosecondsPerHour), raw);
-    raw.host_stamp_ns = config.epoch_hour_ns + device_ns;
-    pcap.write_udp(raw.host_stamp_ns, from, to, std::span(raw.payload.data(), raw.size));
-    decoder.decode(raw, *decoded_packet, counters);
+    encoder.encode(firings, static_cast<std::uint32_t>((device_ns / 1000) % velodyne::kMicrosecondsPerHour), packet);
+    packet.host_stamp_ns = config.epoch_hour_ns + device_ns;
+    pcap.write_udp(packet.host_stamp_ns, from, to, std::span(packet.payload.data(), packet.size));
+    decoder.decode(packet, *decoded_packet, counters);
     assembler.push(*decoded_packet, counters);
   };
   // A lead-in packet just before the cut, so that the first scan starts at a cut (the
   // assembler drops a stream's partial first revolution).
-  std::vector<velodyne::FiringData> lead(static_cast<std::size_t>(encoder.firings_per_packet()));
+  std::vector<velodyne::FiringData> lead(per_packet);
   for (std::size_t f = 0; f < lead.size(); ++f) {
     lead[f].azimuth_cdeg = static_cast<std::uint16_t>((config.packer.cut_azimuth_cdeg + 36000 - 60 + 10 * f) % 36000);
   }
   emit(lead, config.start_device_ns - 1'000'000);
-  std::vector<PackedScan> packed;
   for (std::size_t s = 0; s < scans.size(); ++s) {
-    packed.push_back(packer.pack(scans[s]));
-    const PackedScan& p = packed.back();
-    const std::size_t packets = p.firings.size() / static_cast<std::size_t>(encoder.firings_per_packet());
-    // Packets spread over the scan's interval (KITTI's own stamps are kept).
-    const double interval = s + 1 < scans.size() ? times[s + 1] - times[s] : 0.1;
-    const double spacing_ns = std::min(288'000.0, 0.98 * interval * 1e9 / static_cast<double>(packets));
-    for (std::size_t k = 0; k < packets; ++k) {
-      const auto device_ns = config.start_device_ns + static_cast<std::int64_t>(times[s] * 1e9 + static_cast<double>(k + 1) * spacing_ns);
-      emit(std::span(p.firings).subspan(k * static_cast<std::size_t>(encoder.firings_per_packet()),
-                                        static_cast<std::size_t>(encoder.firings_per_packet())),
-           device_ns);
-    }
+    for (std::size_t k = 0; k < stamps[s].size(); ++k) emit(std::span(packed[s].firings).subspan(k * per_packet, per_packet), stamps[s][k]);
   }
   assembler.finish();
   pcap.close();
@@ -150,8 +214,11 @@ ConvertReport convert(const ConvertConfig& config) {
     throw std::logic_error("kitti2pcap: " + std::to_string(scans.size()) + " scans written but " +
                            std::to_string(decoded.size()) + " decoded: the cut is not where the scans begin");
   }
+  report.motion = sibling(config.pcap, ".motion.txt");
+  write_motion_file(report.motion, decoded, motion, s_ref, config.redistort);
 
-  // Round trip: each decoded point against the KITTI point written into its slot.
+  // 4. Round trip: each decoded point, deskewed by our deskew with the motion (at the sweep
+  // fraction core/preprocess gives it), against the KITTI point written into its slot.
   std::unique_ptr<sim::LabelSidecarWriter> sidecar;
   if (!config.labels_dir.empty()) {
     report.sidecar = sibling(config.pcap, ".labels");
@@ -165,7 +232,8 @@ ConvertReport convert(const ConvertConfig& config) {
     r.points = scan.points.size();
     r.unplaced = p.unplaced;
     r.firings = p.firings.size();
-    r.packets = p.firings.size() / static_cast<std::size_t>(encoder.firings_per_packet());
+    r.packets = p.firings.size() / per_packet;
+    if (config.redistort) r.motion = report.motion_fit.scans[s];
     std::vector<std::int64_t> slot_to_point(r.packets * 384, -1);
     for (std::size_t i = 0; i < p.point_slot.size(); ++i) {
       if (p.point_slot[i] >= 0) {
@@ -180,17 +248,26 @@ ConvertReport convert(const ConvertConfig& config) {
       r.labelled = true;
     }
     std::vector<std::uint32_t> labels;
+    const double per_ns = decoded[s].duration_ns > 0 ? 1.0 / static_cast<double>(decoded[s].duration_ns) : 0.0;
     for (const LidarPoint& q : decoded[s].points) {
       const std::size_t index = static_cast<std::size_t>(q.packet) * 384 + q.block * 32u + q.channel;
       const std::int64_t i = index < slot_to_point.size() ? slot_to_point[index] : -1;
       if (i < 0) throw std::logic_error("kitti2pcap: scan " + r.name + " decoded a point from an empty slot");
       const auto& k = scan.points[static_cast<std::size_t>(i)];
-      const double e = (Eigen::Vector3d(q.x_m, q.y_m, q.z_m) - Eigen::Vector3d(k.x_m, k.y_m, k.z_m)).norm();
+      const Eigen::Vector3d kitti(k.x_m, k.y_m, k.z_m), p_raw(q.x_m, q.y_m, q.z_m);
+      const double s_point = per_ns > 0.0 ? static_cast<double>(q.time_offset_ns) * per_ns : 1.0;
+      r.worst_fraction_error = std::max(r.worst_fraction_error, std::abs(s_point - fraction[s][static_cast<std::size_t>(i)]));
+      const double e = (compensate(motion[s], s_ref, p_raw, s_point) - kitti).norm();
+      const double e_raw = (p_raw - kitti).norm();
       ++r.decoded;
       r.within_1cm += e <= 0.01;
       r.within_2cm += e <= 0.02;
       r.within_5cm += e <= 0.05;
       r.worst_m = std::max(r.worst_m, e);
+      r.raw_within_1cm += e_raw <= 0.01;
+      r.raw_within_2cm += e_raw <= 0.02;
+      r.raw_within_5cm += e_raw <= 0.05;
+      r.raw_worst_m = std::max(r.raw_worst_m, e_raw);
       labels.push_back(r.labelled ? kitti_labels[static_cast<std::size_t>(i)] : 0u);
     }
     if (sidecar) sidecar->write_scan(static_cast<std::uint32_t>(decoded[s].sequence), labels);

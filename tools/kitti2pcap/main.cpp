@@ -12,12 +12,15 @@ int main(int argc, char** argv) {
   using namespace saloam::kitti2pcap;
   CLI::App app{
       "saloam-kitti2pcap: write KITTI/SemanticKITTI scans (velodyne/*.bin, optional labels/*.label, times.txt) as\n"
-      "Velodyne HDL-64E S2 packets in a pcap, decodable by saloam's driver. The calibration is fitted to the scans\n"
-      "themselves (per laser line: vertical correction, vertical offset, rotational phase) and written next to the\n"
-      "pcap (<stem>.calib.yaml): decode the pcap with it. Each point keeps its laser (its KITTI line) and gets the\n"
-      "firing azimuth that reproduces its horizontal angle; the pcap is decoded again and every point compared.\n"
-      "KITTI's scans are already MOTION-COMPENSATED: per-point times in the pcap mean nothing, replay them with\n"
-      "deskewing off; the compensation also moves points off their laser's cone (docs/simulator.md, kitti2pcap)."};
+      "Velodyne HDL-64E S2 packets in a pcap, as the sensor would have sent them, decodable by saloam's driver.\n"
+      "KITTI's scans are MOTION-COMPENSATED (every point moved to the sensor pose at one reference time, facing\n"
+      "forward); this undoes it: per scan the sweep's motion (constant velocity) is fitted jointly with each\n"
+      "laser's cone (Ceres), every point is moved back to the sensor pose at its own firing time, and the packets\n"
+      "carry those firing times. The pcap is motion-distorted like a real capture: replay it with deskew ON.\n"
+      "Next to the pcap: <stem>.calib.yaml (the calibration fitted to the scans: decode with it), <stem>.motion.txt\n"
+      "(per scan: stamp, duration, KITTI's reference sweep fraction, T_start_end; deskewing with it returns KITTI's\n"
+      "points) and <stem>.labels (label sidecar). The pcap is decoded again and every point compared with KITTI's,\n"
+      "after deskewing and as decoded (docs/simulator.md, saloam-kitti2pcap)."};
   std::filesystem::path sequence;
   ConvertConfig config;
   bool quiet = false;
@@ -27,22 +30,36 @@ int main(int argc, char** argv) {
   app.add_option("--count", config.count, "number of scans (default: all)");
   app.add_option("--max-residual", config.packer.max_residual_m, "points farther from their laser's beam are not written, m (default 0.25)")
       ->check(CLI::PositiveNumber);
+  bool no_redistort = false;
+  app.add_flag("--no-redistort", no_redistort,
+               "write the points as KITTI compensated them (per-point times then mean nothing: replay with deskew off)");
+  app.add_option("--fit-subsample", config.motion.subsample, "every n-th point of a scan enters the motion fit (default 12)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("-q,--quiet", quiet, "only the total");
   CLI11_PARSE(app, argc, argv);
   if (config.pcap.empty()) config.pcap = "kitti.pcap";
+  config.redistort = !no_redistort;
   config.velodyne_dir = sequence / "velodyne";
   if (std::filesystem::is_directory(sequence / "labels")) config.labels_dir = sequence / "labels";
   if (std::filesystem::exists(sequence / "times.txt")) config.times_file = sequence / "times.txt";
   try {
     const ConvertReport report = convert(config);
-    auto line = [](const ScanReport& s) {
-      const double placed = s.decoded ? 1.0 / static_cast<double>(s.decoded) : 0.0, all = s.points ? 1.0 / static_cast<double>(s.points) : 0.0;
+    auto pct = [](std::size_t n, std::size_t of) { return of ? 100.0 * static_cast<double>(n) / static_cast<double>(of) : 0.0; };
+    auto line = [&](const ScanReport& s) {
       std::printf("%-12s %7zu points %7zu decoded  within 1/2/5 cm: %6.2f %6.2f %6.2f %% of decoded (%6.2f %% of all within 2 cm)  worst %.3f m  "
                   "not placed: %zu range, %zu residual, %zu extra line  %zu packets%s\n",
-                  s.name.c_str(), s.points, s.decoded, 100.0 * static_cast<double>(s.within_1cm) * placed,
-                  100.0 * static_cast<double>(s.within_2cm) * placed, 100.0 * static_cast<double>(s.within_5cm) * placed,
-                  100.0 * static_cast<double>(s.within_2cm) * all, s.worst_m, s.unplaced[0], s.unplaced[1], s.unplaced[2], s.packets,
-                  s.labelled ? "  labelled" : "");
+                  s.name.c_str(), s.points, s.decoded, pct(s.within_1cm, s.decoded), pct(s.within_2cm, s.decoded),
+                  pct(s.within_5cm, s.decoded), pct(s.within_2cm, s.points), s.worst_m, s.unplaced[0], s.unplaced[1], s.unplaced[2],
+                  s.packets, s.labelled ? "  labelled" : "");
+      std::printf("%-12s as decoded, not deskewed: within 1/2/5 cm %6.2f %6.2f %6.2f %%  worst %.3f m", "", pct(s.raw_within_1cm, s.decoded),
+                  pct(s.raw_within_2cm, s.decoded), pct(s.raw_within_5cm, s.decoded), s.raw_worst_m);
+      const Eigen::Vector3d t = s.motion.T_start_end.translation();
+      const double angle_deg = Eigen::AngleAxisd(s.motion.T_start_end.rotation()).angle() * 180.0 / M_PI;
+      if (s.name != "total") {
+        std::printf("  sweep motion %.3f %.3f %.3f m, %.3f deg; rms off the cones %.4f -> %.4f m", t.x(), t.y(), t.z(), angle_deg,
+                    s.motion.rms_before_m, s.motion.rms_after_m);
+      }
+      std::printf("\n");
     };
     if (!quiet) {
       for (const auto& s : report.scans) line(s);

@@ -25,6 +25,7 @@ PackedScan ScanPacker::pack(const LinedScan& scan) const {
   const std::size_t n = scan.points.size();
   out.point_slot.assign(n, -1);
   out.residual_m.assign(n, 0.0);
+  out.point_firing.assign(n, -1);
   // Encoder azimuth each point needs (continuous, 0.01 deg), from its angle and its laser's
   // rotational correction: the decoder's angle is rot_correction - azimuth.
   std::vector<double> azimuth(n, 0.0);
@@ -48,7 +49,6 @@ PackedScan ScanPacker::pack(const LinedScan& scan) const {
   // firing's azimuth moves it by less than max_angle_error; otherwise it opens one.
   std::bitset<64> used;
   double firing_key = -1e9;
-  const auto& layout = schedule_;
   for (std::size_t i : order) {
     const auto& p = scan.points[i];
     const double rho = std::max(0.1, static_cast<double>(std::hypot(p.x_m, p.y_m)));
@@ -61,41 +61,60 @@ PackedScan ScanPacker::pack(const LinedScan& scan) const {
       out.firings.push_back(firing);
       used.reset();
     }
-    const std::uint16_t az = out.firings.back().azimuth_cdeg;
-    const velodyne::Beam beam = beams_.beam(laser, az);
-    const Eigen::Vector3d q(p.x_m, p.y_m, p.z_m);
-    const double along = (q - beam.origin_m).dot(beam.direction);
-    out.residual_m[i] = (q - beam.origin_m - along * beam.direction).norm();
-    if (out.residual_m[i] > config_.max_residual_m) {
-      ++out.unplaced[static_cast<std::size_t>(Unplaced::kResidual)];
-      continue;
-    }
-    const auto raw = beams_.raw_distance(laser, az, beam, along);
-    if (!raw || along < config_.min_range_m) {
-      ++out.unplaced[static_cast<std::size_t>(Unplaced::kRange)];
-      continue;
-    }
-    used[static_cast<std::size_t>(laser)] = true;
-    // Laser k is channel k % 32 of the upper (k < 32) or lower block of the firing.
-    const std::size_t f = out.firings.size() - 1;
-    const int block_in_firing = laser < 32 ? 0 : 1;
-    const int channel = laser % 32;
-    const float remission = std::clamp(p.remission, 0.0F, 1.0F);
-    out.firings[f].blocks[static_cast<std::size_t>(block_in_firing)][static_cast<std::size_t>(channel)] = {
-        *raw, static_cast<std::uint8_t>(std::lround(remission * 255.0F))};
-    const int per_packet = layout.firings_per_packet();
-    const auto packet = static_cast<std::int64_t>(f / static_cast<std::size_t>(per_packet));
-    const int block = layout.block_index(static_cast<int>(f % static_cast<std::size_t>(per_packet)), block_in_firing);
-    out.point_slot[i] = packet * 384 + block * 32 + channel;
+    if (write(scan, i, out.firings.size() - 1, out)) used[static_cast<std::size_t>(laser)] = true;
   }
   // Whole packets: pad with empty firings continuing the last azimuth.
-  const auto per_packet = static_cast<std::size_t>(layout.firings_per_packet());
+  const auto per_packet = static_cast<std::size_t>(schedule_.firings_per_packet());
   while (out.firings.empty() || out.firings.size() % per_packet != 0) {
     velodyne::FiringData firing;
     firing.azimuth_cdeg = out.firings.empty() ? config_.cut_azimuth_cdeg : out.firings.back().azimuth_cdeg;
     out.firings.push_back(firing);
   }
   return out;
+}
+
+bool ScanPacker::write(const LinedScan& scan, std::size_t i, std::size_t f, PackedScan& out) const {
+  const auto& p = scan.points[i];
+  const int laser = scan.line[i];
+  const std::uint16_t az = out.firings[f].azimuth_cdeg;
+  const velodyne::Beam beam = beams_.beam(laser, az);
+  const Eigen::Vector3d q(p.x_m, p.y_m, p.z_m);
+  const double along = (q - beam.origin_m).dot(beam.direction);
+  out.residual_m[i] = (q - beam.origin_m - along * beam.direction).norm();
+  if (out.residual_m[i] > config_.max_residual_m) {
+    ++out.unplaced[static_cast<std::size_t>(Unplaced::kResidual)];
+    return false;
+  }
+  const auto raw = beams_.raw_distance(laser, az, beam, along);
+  if (!raw || along < config_.min_range_m) {
+    ++out.unplaced[static_cast<std::size_t>(Unplaced::kRange)];
+    return false;
+  }
+  // Laser k is channel k % 32 of the upper (k < 32) or lower block of the firing.
+  const int block_in_firing = laser < 32 ? 0 : 1;
+  const int channel = laser % 32;
+  const float remission = std::clamp(p.remission, 0.0F, 1.0F);
+  out.firings[f].blocks[static_cast<std::size_t>(block_in_firing)][static_cast<std::size_t>(channel)] = {
+      *raw, static_cast<std::uint8_t>(std::lround(remission * 255.0F))};
+  const int per_packet = schedule_.firings_per_packet();
+  const auto packet = static_cast<std::int64_t>(f / static_cast<std::size_t>(per_packet));
+  const int block = schedule_.block_index(static_cast<int>(f % static_cast<std::size_t>(per_packet)), block_in_firing);
+  out.point_slot[i] = packet * 384 + block * 32 + channel;
+  out.point_firing[i] = static_cast<std::int32_t>(f);
+  return true;
+}
+
+void ScanPacker::rewrite(const LinedScan& scan, PackedScan& packed) const {
+  for (std::size_t i = 0; i < packed.point_firing.size(); ++i) {
+    if (packed.point_firing[i] < 0) continue;
+    const auto f = static_cast<std::size_t>(packed.point_firing[i]);
+    if (!write(scan, i, f, packed)) {
+      const int laser = scan.line[i];
+      packed.firings[f].blocks[laser < 32 ? 0u : 1u][static_cast<std::size_t>(laser % 32)] = {};
+      packed.point_slot[i] = -1;
+      packed.point_firing[i] = -1;
+    }
+  }
 }
 
 }  // namespace saloam::kitti2pcap

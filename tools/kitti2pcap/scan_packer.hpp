@@ -37,6 +37,7 @@ struct Slot {
 struct PackedScan {
   std::vector<velodyne::FiringData> firings;  ///< a multiple of 6 (padded with empty firings)
   std::vector<std::int64_t> point_slot;       ///< per KITTI point: packet * 384 + block * 32 + channel, or -1
+  std::vector<std::int32_t> point_firing;     ///< per KITTI point: its firing, or -1
   std::vector<double> residual_m;             ///< per point: distance from its laser's beam
   std::array<std::size_t, static_cast<std::size_t>(Unplaced::kCount)> unplaced{};
 };
@@ -45,8 +46,15 @@ class ScanPacker {
  public:
   ScanPacker(const velodyne::SensorGeometry& geometry, const velodyne::FiringSchedule& schedule, const PackerConfig& config);
   PackedScan pack(const LinedScan& scan) const;
+  /// Writes the points again into the slots `pack` gave them (the same firings and azimuths),
+  /// from their final positions (`scan`: the same points, moved by less than a millimetre or
+  /// so); a point that no longer fits its laser's beam or range is taken out and counted.
+  void rewrite(const LinedScan& scan, PackedScan& packed) const;
 
  private:
+  // Point i into firing f at its laser's channel; false (counted) if it does not fit.
+  bool write(const LinedScan& scan, std::size_t i, std::size_t f, PackedScan& out) const;
+
   const velodyne::SensorGeometry& geometry_;
   const velodyne::FiringSchedule& schedule_;
   sim::BeamTable beams_;
