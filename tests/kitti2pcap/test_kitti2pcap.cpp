@@ -1,10 +1,11 @@
-// kitti2pcap: points that lie on laser cones (as a real, uncompensated sensor's do) come back
-// exactly; KITTI's own motion-compensated scans come back as well as a fixed geometry allows,
-// with their SemanticKITTI labels, and nothing is lost silently.
+// kitti2pcap: a scan fired from a moving sensor and motion-compensated as KITTI's are gives
+// back the motion and its points within millimetres; KITTI's own scans come back within 2 cm
+// after our deskew, with their SemanticKITTI labels, and nothing is lost silently.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <map>
 
 #include "core/kitti/kitti_scan.hpp"
@@ -23,8 +24,11 @@ std::filesystem::path temp_dir(const std::string& name) {
 }
 
 // A KITTI-ordered scan (laser by laser from the top, each counter-clockwise from just above
-// 0 deg) of a sensor with the given cones, in a round room with a sloped floor.
-std::vector<kitti::KittiPoint> synthetic_scan(int seed) {
+// 0 deg) of a sensor with the given cones, in a round room with a sloped floor; each point
+// fired at the sweep fraction of its azimuth from a sensor moving by T_start_end over the
+// sweep, then moved to the sensor at mid-sweep as KITTI's compensation does.
+std::vector<kitti::KittiPoint> synthetic_scan(int seed, const Eigen::Isometry3d& T_start_end = Eigen::Isometry3d::Identity()) {
+  const SweepModel sweep;
   std::vector<kitti::KittiPoint> points;
   for (int k = 0; k < 64; ++k) {
     const double v = (2.0 - 26.8 * k / 63.0) * M_PI / 180.0;
@@ -36,8 +40,9 @@ std::vector<kitti::KittiPoint> synthetic_scan(int seed) {
       const double phi = (phi_deg > 180.0 ? phi_deg - 360.0 : phi_deg) * M_PI / 180.0;
       const double range = v < -0.02 ? (1.73 + vo) / std::sin(-v) * (1.0 + 0.05 * std::sin(3 * phi)) : 20.0 + 5.0 * std::cos(2 * phi);
       const double r_xy = range * std::cos(v) - vo * std::sin(v);
-      points.push_back({static_cast<float>(r_xy * std::cos(phi)), static_cast<float>(r_xy * std::sin(phi)),
-                        static_cast<float>(range * std::sin(v) + vo * std::cos(v)), static_cast<float>((f % 100) / 100.0)});
+      const Eigen::Vector3d p_raw(r_xy * std::cos(phi), r_xy * std::sin(phi), range * std::sin(v) + vo * std::cos(v));
+      const Eigen::Vector3d p = compensate(T_start_end, sweep.ref_fraction, p_raw, sweep.fraction(p_raw.x(), p_raw.y()));
+      points.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()), static_cast<float>((f % 100) / 100.0)});
     }
   }
   return points;
@@ -68,6 +73,52 @@ TEST(Kitti2Pcap, PointsOnLaserConesComeBackWithinMillimetres) {
   // Points of one firing share it: about as many packets as the real sensor's.
   EXPECT_LT(total.packets, 3u * 2000u / 6u * 13u / 10u);
   EXPECT_TRUE(std::filesystem::exists(report.calibration));
+  // No motion to undo: the fit finds none.
+  for (const auto& scan : report.scans) EXPECT_LT(scan.motion.T_start_end.translation().norm(), 1e-3);
+}
+
+Eigen::Isometry3d known_motion() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // ~8 m/s forward, a little sideways and up; roll and pitch
+  T.linear() = (Eigen::AngleAxisd(0.0006, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(-0.0011, Eigen::Vector3d::UnitY())).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.83, 0.05, 0.02);
+  return T;
+}
+
+TEST(Kitti2Pcap, MotionCompensatedScanGivesBackItsMotionAndPoints) {
+  const auto dir = temp_dir("moving");
+  const Eigen::Isometry3d motion = known_motion();
+  for (int s = 0; s < 2; ++s) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "%06d.bin", s);
+    kitti::write_velodyne_bin(dir / "velodyne" / name, synthetic_scan(s, motion));
+  }
+  ConvertConfig config;
+  config.velodyne_dir = dir / "velodyne";
+  config.pcap = dir / "moving.pcap";
+  const ConvertReport report = convert(config);
+  const ScanReport total = report.total();
+  ASSERT_EQ(report.scans.size(), 2u);
+  for (const auto& scan : report.scans) {
+    EXPECT_LT((scan.motion.T_start_end.translation() - motion.translation()).norm(), 0.01) << scan.motion.T_start_end.translation().transpose();
+    EXPECT_LT(Eigen::AngleAxisd(scan.motion.T_start_end.rotation().transpose() * motion.rotation()).angle(), 1e-4);
+    EXPECT_GT(scan.motion.rms_before_m, 0.005);
+    EXPECT_LT(scan.motion.rms_after_m, 0.001);
+  }
+  // Deskewed with that motion, the decoded points are the compensated ones (but for a few at
+  // the seam behind the sensor, where a point may have been fired at either end of the sweep).
+  EXPECT_EQ(total.decoded, total.points);
+  EXPECT_GE(total.within_1cm + 10, total.points);
+  EXPECT_LT(total.worst_m, 0.1);
+  EXPECT_LT(total.worst_fraction_error, 1e-6);
+  // As decoded they are not: the compensation is up to ~0.4 m.
+  EXPECT_GT(total.raw_worst_m, 0.3);
+  EXPECT_LT(total.raw_within_2cm, total.points / 2);
+  // The motion file holds one line per scan, the fitted T_start_end.
+  std::ifstream in(report.motion);
+  std::string line;
+  int lines = 0;
+  while (std::getline(in, line)) lines += !line.empty() && line[0] != '#';
+  EXPECT_EQ(lines, 2);
 }
 
 TEST(Kitti2Pcap, RefusesWhatIsNotAKittiScan) {
@@ -111,12 +162,23 @@ TEST(Kitti2Pcap, RealSemanticKittiScansRoundTrip) {
   for (std::size_t n : total.unplaced) unplaced += n;
   EXPECT_EQ(total.written + unplaced, total.points);
   EXPECT_EQ(total.decoded, total.written);
-  EXPECT_GT(total.written, total.points * 999 / 1000);
-  // KITTI's motion compensation moves points off any fixed laser cone (docs/simulator.md):
-  // these are the figures that limit sets, measured on these scans, not the 99 % target.
-  EXPECT_GT(share_2cm, 0.60);
-  EXPECT_GT(share_5cm, 0.89);
-  EXPECT_LT(total.worst_m, 0.26);
+  EXPECT_EQ(total.written, total.points);
+  // The target: at least 99 % within 2 cm once deskewed with the fitted motion. Measured
+  // (BENCHMARK.md): 745 794 of 745 811 within 1 cm, worst 0.112 m (points at y = 0 on the floor).
+  EXPECT_GT(share_2cm, 0.9995);
+  EXPECT_GT(share_5cm, 0.9997);
+  EXPECT_LT(total.worst_m, 0.15);
+  // Not deskewed, the decoded points are where the sensor saw them: the compensation is
+  // ~0.4 m at the seam.
+  EXPECT_LT(static_cast<double>(total.raw_within_2cm) / static_cast<double>(total.points), 0.10);
+  EXPECT_GT(total.raw_worst_m, 0.35);
+  // The sweeps' motion: KITTI's compensation used ~8.3 m/s forward (0.83 m per 0.1 s sweep).
+  for (const auto& scan : report.scans) {
+    EXPECT_NEAR(scan.motion.T_start_end.translation().x(), 0.828, 0.01);
+    EXPECT_LT(scan.motion.rms_after_m, 0.001);
+    EXPECT_GT(scan.motion.rms_before_m, 0.02);
+  }
+  EXPECT_EQ(total.unplaced[0] + total.unplaced[1] + total.unplaced[2], 0u);
   // The sidecar carries SemanticKITTI's labels for the written points, class by class.
   sim::LabelSidecarReader sidecar(report.sidecar);
   for (std::size_t s = 0; s < 6; ++s) {

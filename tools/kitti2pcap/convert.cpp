@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
@@ -115,17 +116,22 @@ ConvertReport convert(const ConvertConfig& config) {
 
   // 1. The sweeps' motion, jointly with the lasers' cones; then the re-distorted points
   // (at the sweep fraction of their azimuth) and the calibration fitted to them.
-  CalibrationFit fit = fit_calibration(scans);
+  for (std::size_t s = 0; s < scans.size(); ++s) {
+    if (scans[s].line_count != 64) {
+      throw std::invalid_argument(files[s].string() + ": has " + std::to_string(scans[s].line_count) +
+                                  " laser lines, not 64: not an HDL-64E scan in KITTI's laser-by-laser order");
+    }
+  }
   std::vector<Eigen::Isometry3d> motion(scans.size(), Eigen::Isometry3d::Identity());
   std::vector<LinedScan> raw = scans;
   if (config.redistort) {
-    report.motion_fit = fit_motion(scans, fit, config.sweep, config.motion);
+    report.motion_fit = fit_motion(scans, config.sweep, config.motion);
     for (std::size_t s = 0; s < scans.size(); ++s) {
       motion[s] = report.motion_fit.scans[s].T_start_end;
-      raw[s] = redistort_scan(scans[s], motion[s], config.sweep);
+      raw[s] = redistort_scan(scans[s], motion[s], config.sweep, report.motion_fit.lasers);
     }
-    fit = fit_calibration(raw);
   }
+  const CalibrationFit fit = fit_calibration(raw);
   report.firing_step_deg = fit.firing_step_deg;
   report.lasers = fit.lasers;
   report.calibration = sibling(config.pcap, ".calib.yaml");

@@ -14,6 +14,8 @@ constexpr int kLasers = 64;
 double angle_deg(const kitti::KittiPoint& p) { return std::atan2(p.y_m, p.x_m) * 180.0 / M_PI; }
 double rho(const kitti::KittiPoint& p) { return std::hypot(p.x_m, p.y_m); }
 
+}  // namespace
+
 // z = a rho + b by least squares, refitted twice without points more than 3 sigma (at
 // least 2 cm) off the line.
 void fit_cone(const std::vector<const kitti::KittiPoint*>& points, LaserFit& out) {
@@ -54,8 +56,6 @@ void fit_cone(const std::vector<const kitti::KittiPoint*>& points, LaserFit& out
   out.rms_residual_m = sigma;
   out.points = points.size();
 }
-
-}  // namespace
 
 LinedScan split_lines(std::vector<kitti::KittiPoint> points) {
   LinedScan scan;
@@ -113,6 +113,7 @@ CalibrationFit fit_calibration(const std::vector<LinedScan>& scans) {
       }
     }
     fit.lasers[static_cast<std::size_t>(k)].rot_correction_rad = std::atan2(sum_sin, sum_cos) / (2.0 * M_PI) * step * M_PI / 180.0;
+    fit.lasers[static_cast<std::size_t>(k)].phase_coherence = std::hypot(sum_sin, sum_cos) / static_cast<double>(std::max<std::size_t>(fit.lasers[static_cast<std::size_t>(k)].points, 1));
   }
 
   velodyne::Calibration& cal = fit.calibration;

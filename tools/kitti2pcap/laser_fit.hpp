@@ -34,6 +34,7 @@ struct LaserFit {
   double rot_correction_rad = 0.0;
   std::size_t points = 0;
   double rms_residual_m = 0.0;  ///< perpendicular distance from the cone, inliers
+  double phase_coherence = 1.0;  ///< |mean of exp(i phase)| of the rotational phase: 1 = every point on the firing grid
 };
 
 struct CalibrationFit {
@@ -41,6 +42,9 @@ struct CalibrationFit {
   std::vector<LaserFit> lasers;
   double firing_step_deg = 0.0;        ///< median angle between consecutive points of a line
 };
+
+/// One laser's cone (vertical correction, offset, rms) by robust least squares.
+void fit_cone(const std::vector<const kitti::KittiPoint*>& points, LaserFit& out);
 
 /// Fits every line of the scans (all must have 64 lines; throws std::invalid_argument
 /// naming the scan otherwise).

@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
   app.add_option("--fit-subsample", config.motion.subsample, "every n-th point of a scan enters the motion fit (default 12)")
       ->check(CLI::PositiveNumber);
   app.add_flag("-q,--quiet", quiet, "only the total");
+  bool print_lasers = false;
+  app.add_flag("--lasers", print_lasers, "print the fitted calibration, laser by laser");
   CLI11_PARSE(app, argc, argv);
   if (config.pcap.empty()) config.pcap = "kitti.pcap";
   config.redistort = !no_redistort;
@@ -46,12 +48,12 @@ int main(int argc, char** argv) {
     const ConvertReport report = convert(config);
     auto pct = [](std::size_t n, std::size_t of) { return of ? 100.0 * static_cast<double>(n) / static_cast<double>(of) : 0.0; };
     auto line = [&](const ScanReport& s) {
-      std::printf("%-12s %7zu points %7zu decoded  within 1/2/5 cm: %6.2f %6.2f %6.2f %% of decoded (%6.2f %% of all within 2 cm)  worst %.3f m  "
+      std::printf("%-12s %7zu points %7zu decoded  within 1/2/5 cm: %7.3f %7.3f %7.3f %% of decoded (%7.3f %% of all within 2 cm; %zu beyond)  worst %.3f m  "
                   "not placed: %zu range, %zu residual, %zu extra line  %zu packets%s\n",
                   s.name.c_str(), s.points, s.decoded, pct(s.within_1cm, s.decoded), pct(s.within_2cm, s.decoded),
-                  pct(s.within_5cm, s.decoded), pct(s.within_2cm, s.points), s.worst_m, s.unplaced[0], s.unplaced[1], s.unplaced[2],
+                  pct(s.within_5cm, s.decoded), pct(s.within_2cm, s.points), s.points - s.within_2cm, s.worst_m, s.unplaced[0], s.unplaced[1], s.unplaced[2],
                   s.packets, s.labelled ? "  labelled" : "");
-      std::printf("%-12s as decoded, not deskewed: within 1/2/5 cm %6.2f %6.2f %6.2f %%  worst %.3f m", "", pct(s.raw_within_1cm, s.decoded),
+      std::printf("%-12s as decoded, not deskewed: within 1/2/5 cm %7.3f %7.3f %7.3f %%  worst %.3f m", "", pct(s.raw_within_1cm, s.decoded),
                   pct(s.raw_within_2cm, s.decoded), pct(s.raw_within_5cm, s.decoded), s.raw_worst_m);
       const Eigen::Vector3d t = s.motion.T_start_end.translation();
       const double angle_deg = Eigen::AngleAxisd(s.motion.T_start_end.rotation()).angle() * 180.0 / M_PI;
@@ -65,6 +67,13 @@ int main(int argc, char** argv) {
       for (const auto& s : report.scans) line(s);
     }
     line(report.total());
+    if (print_lasers) {
+      for (std::size_t k = 0; k < report.lasers.size(); ++k) {
+        const auto& l = report.lasers[k];
+        std::printf("laser %2zu V %.4f deg vo %.4f m rot %.4f deg rms %.4f m coherence %.3f\n", k, l.vert_correction_rad * 180 / M_PI,
+                    l.vert_offset_m, l.rot_correction_rad * 180 / M_PI, l.rms_residual_m, l.phase_coherence);
+      }
+    }
     std::printf("firing step %.4f deg; wrote %s, %s%s%s\n", report.firing_step_deg, config.pcap.c_str(), report.calibration.c_str(),
                 report.sidecar.empty() ? "" : ", ", report.sidecar.c_str());
   } catch (const std::exception& e) {

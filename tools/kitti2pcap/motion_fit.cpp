@@ -84,11 +84,40 @@ Eigen::Vector3d compensate(const Eigen::Isometry3d& T_start_end, double s_ref, c
   return rotation_at(T_start_end, s_ref).conjugate() * (p_start - s_ref * T_start_end.translation());
 }
 
-LinedScan redistort_scan(const LinedScan& scan, const Eigen::Isometry3d& T_start_end, const SweepModel& model) {
+LinedScan redistort_scan(const LinedScan& scan, const Eigen::Isometry3d& T_start_end, const SweepModel& model,
+                         const std::vector<LaserFit>& cones) {
+  constexpr double kSeam = 0.02;  // sweep fraction from the seam where both ends are tried
   LinedScan out = scan;
-  for (auto& q : out.points) {
-    const Eigen::Vector3d p =
-        redistort(T_start_end, model.ref_fraction, Eigen::Vector3d(q.x_m, q.y_m, q.z_m), model.fraction(q.x_m, q.y_m));
+  for (std::size_t i = 0; i < out.points.size(); ++i) {
+    auto& q = out.points[i];
+    const Eigen::Vector3d p_ref(q.x_m, q.y_m, q.z_m);
+    // A fixed point s = fraction(p_raw(s)); `consistent` false if the iteration crossed the seam.
+    struct Settled {
+      Eigen::Vector3d p;
+      bool consistent;
+    };
+    auto settle = [&](double s) {
+      Eigen::Vector3d p = redistort(T_start_end, model.ref_fraction, p_ref, s);
+      for (int k = 0; k < 4; ++k) {
+        const double next = model.fraction(p.x(), p.y());
+        if (std::abs(next - s) > 0.5) return Settled{p, false};
+        s = next;
+        p = redistort(T_start_end, model.ref_fraction, p_ref, s);
+      }
+      return Settled{p, std::abs(model.fraction(p.x(), p.y()) - s) < 1e-3};
+    };
+    const double s0 = model.fraction(q.x_m, q.y_m);
+    Settled best = settle(s0);
+    if ((s0 < kSeam || s0 > 1.0 - kSeam) && out.line[i] < cones.size()) {
+      const Settled other = settle(s0 < kSeam ? 1.0 - 1e-9 : 0.0);
+      const LaserFit& l = cones[out.line[i]];
+      const double a = std::tan(l.vert_correction_rad), b = l.vert_offset_m / std::cos(l.vert_correction_rad);
+      if (other.consistent != best.consistent ? other.consistent
+                                              : std::abs(cone_distance(other.p, a, b)) < std::abs(cone_distance(best.p, a, b))) {
+        best = other;
+      }
+    }
+    const Eigen::Vector3d& p = best.p;
     q.x_m = static_cast<float>(p.x());
     q.y_m = static_cast<float>(p.y());
     q.z_m = static_cast<float>(p.z());
@@ -96,9 +125,19 @@ LinedScan redistort_scan(const LinedScan& scan, const Eigen::Isometry3d& T_start
   return out;
 }
 
-MotionFit fit_motion(const std::vector<LinedScan>& scans, const CalibrationFit& cones, const SweepModel& model,
-                     const MotionFitConfig& config) {
-  if (cones.lasers.size() != kLasers) throw std::invalid_argument("fit_motion: needs the 64 lasers' cones");
+MotionFit fit_motion(const std::vector<LinedScan>& scans, const SweepModel& model, const MotionFitConfig& config) {
+  std::vector<std::vector<const kitti::KittiPoint*>> front(kLasers);
+  for (const LinedScan& scan : scans) {
+    for (std::size_t i = 0; i < scan.points.size(); ++i) {
+      const auto& q = scan.points[i];
+      if (scan.line[i] < kLasers && std::abs(model.fraction(q.x_m, q.y_m) - model.ref_fraction) < config.seed_fraction) {
+        front[scan.line[i]].push_back(&q);
+      }
+    }
+  }
+  CalibrationFit cones;
+  cones.lasers.resize(kLasers);
+  for (int k = 0; k < kLasers; ++k) fit_cone(front[static_cast<std::size_t>(k)], cones.lasers[static_cast<std::size_t>(k)]);
   std::vector<std::array<double, 6>> motion(scans.size(), std::array<double, 6>{0, 0, config.yaw_rad_per_sweep, 0, 0, 0});
   std::vector<std::array<double, 2>> cone(kLasers);
   for (int k = 0; k < kLasers; ++k) {
@@ -146,7 +185,7 @@ MotionFit fit_motion(const std::vector<LinedScan>& scans, const CalibrationFit& 
     m.T_start_end.linear() = r.norm() > 0 ? Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
     m.T_start_end.translation() = Eigen::Vector3d(motion[s][3], motion[s][4], motion[s][5]);
     m.rms_before_m = rms_on_cones(scans[s], cones.lasers);
-    m.rms_after_m = rms_on_cones(redistort_scan(scans[s], m.T_start_end, model), fit.lasers);
+    m.rms_after_m = rms_on_cones(redistort_scan(scans[s], m.T_start_end, model, fit.lasers), fit.lasers);
     fit.scans.push_back(m);
   }
   return fit;

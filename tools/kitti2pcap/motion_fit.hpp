@@ -44,11 +44,12 @@ struct MotionFitConfig {
   double loss_scale_m = 0.02;          ///< Cauchy loss scale on the distance from the cone, m
   int max_iterations = 60;             ///< Levenberg-Marquardt iterations
   double yaw_rad_per_sweep = 0.0;      ///< yaw over a sweep when it is not fitted (the cones do not see it)
+  double seed_fraction = 0.125;        ///< cones are seeded from points within this sweep fraction of the reference
 };
 
 struct ScanMotion {
   Eigen::Isometry3d T_start_end = Eigen::Isometry3d::Identity();
-  double rms_before_m = 0.0;  ///< rms distance from the cones, compensated points, inliers (< 0.1 m)
+  double rms_before_m = 0.0;  ///< rms distance from the seed cones, compensated points, inliers (< 0.1 m)
   double rms_after_m = 0.0;   ///< the same after re-distortion
 };
 
@@ -59,11 +60,15 @@ struct MotionFit {
   double final_cost = 0.0;
 };
 
-/// Joint Ceres fit (needs 64-line scans). `cones` seeds the lasers' cones.
-MotionFit fit_motion(const std::vector<LinedScan>& scans, const CalibrationFit& cones, const SweepModel& model,
-                     const MotionFitConfig& config);
+/// Joint Ceres fit (needs 64-line scans). The cones are seeded from the points fired within
+/// `seed_fraction` of the reference time, which the compensation hardly moved.
+MotionFit fit_motion(const std::vector<LinedScan>& scans, const SweepModel& model, const MotionFitConfig& config);
 
-/// The scan with every point re-distorted at the sweep fraction of its azimuth.
-LinedScan redistort_scan(const LinedScan& scan, const Eigen::Isometry3d& T_start_end, const SweepModel& model);
+/// The scan with every point re-distorted at the sweep fraction of its own re-distorted
+/// azimuth (a fixed point: the compensation turns points near the sensor by degrees). Near the
+/// seam a point may be taken as fired at the sweep's start or end: the one that puts it on
+/// its laser's cone wins.
+LinedScan redistort_scan(const LinedScan& scan, const Eigen::Isometry3d& T_start_end, const SweepModel& model,
+                         const std::vector<LaserFit>& cones);
 
 }  // namespace saloam::kitti2pcap
