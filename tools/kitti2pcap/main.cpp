@@ -30,6 +30,14 @@ int main(int argc, char** argv) {
   app.add_option("--count", config.count, "number of scans (default: all)");
   app.add_option("--max-residual", config.packer.max_residual_m, "points farther from their laser's beam are not written, m (default 0.25)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--share-tolerance", config.packer.max_angle_error_m,
+                 "a point shares a firing if that firing's azimuth moves it by less than this, m (default 0.002; larger: fewer packets, "
+                 "larger round-trip error)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--ref-fraction", config.sweep.ref_fraction,
+                 "KITTI's reference time as a fraction of the sweep from the seam behind the car (default 0.5: facing forward, "
+                 "which fits the data best)")
+      ->check(CLI::Range(0.0, 1.0));
   bool no_redistort = false;
   app.add_flag("--no-redistort", no_redistort,
                "write the points as KITTI compensated them (per-point times then mean nothing: replay with deskew off)");
