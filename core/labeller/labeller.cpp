@@ -1,0 +1,190 @@
+#include "core/labeller/labeller.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace saloam::labeller {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point& t) {
+  const auto now = Clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+  t = now;
+  return ms;
+}
+
+}  // namespace
+
+RuleBasedLabeller::RuleBasedLabeller(const LabellerConfig& config)
+    : config_(config),
+      ground_(config.ground),
+      clustering_(config.clustering),
+      poles_(config.poles),
+      ground_classifier_(config.ground_classes) {}
+
+void RuleBasedLabeller::mark_outliers() {
+  const OutlierConfig& c = config_.outliers;
+  const std::size_t n = image_.point_count();
+  outlier_.assign(n, 0);
+  for (std::uint32_t i : image_.order()) {
+    if (ground_result_.ground[i]) continue;
+    const float r = image_.range(i);
+    if (ground_result_.height_m[i] < -(c.below_ground_m + c.below_ground_per_m * image_.range_xy(i))) {
+      outlier_[i] = 1;
+      continue;
+    }
+    const float radius = c.isolation_radius_m + c.isolation_radius_per_m * r;
+    const float radius2 = radius * radius;
+    const auto near = [&](std::uint32_t j) {
+      const float dx = image_.x(j) - image_.x(i), dy = image_.y(j) - image_.y(i), dz = image_.z(j) - image_.z(i);
+      return dx * dx + dy * dy + dz * dz < radius2;
+    };
+    // Most returns have a ring neighbour close by: check those before the window.
+    const std::uint32_t k = image_.position(i);
+    const std::uint32_t row_begin = image_.row_begin(image_.row(i)), row_end = image_.row_end(image_.row(i));
+    if ((k > row_begin && near(image_.order()[k - 1])) || (k + 1 < row_end && near(image_.order()[k + 1]))) continue;
+    const int row = image_.row(i);
+    const int col = image_.column(i);
+    bool neighbour = false;
+    for (int dr = -c.window_rows; dr <= c.window_rows && !neighbour; ++dr) {
+      const int rr = row + dr;
+      if (rr < 0 || rr >= image_.rows()) continue;
+      for (int dc = -c.window_columns; dc <= c.window_columns && !neighbour; ++dc) {
+        for (std::uint32_t j : image_.cell(rr, image_.wrap_column(col + dc))) {
+          if (j != i && near(j)) {
+            neighbour = true;
+            break;
+          }
+        }
+      }
+    }
+    if (!neighbour) outlier_[i] = 1;
+  }
+}
+
+// The return of row r nearest in azimuth to `azimuth`, within one column of c; -1 if none.
+static std::int64_t nearest_in_row(const range_image::RangeImage& image, int r, int c, float azimuth) {
+  std::int64_t best = -1;
+  float best_d = 1e9F;
+  for (int dc = -1; dc <= 1; ++dc) {
+    for (std::uint32_t j : image.cell(r, image.wrap_column(c + dc))) {
+      const float d = std::fabs(image.azimuth(j) - azimuth);
+      if (d < best_d) {
+        best_d = d;
+        best = j;
+      }
+    }
+  }
+  return best;
+}
+
+void RuleBasedLabeller::release_feet() {
+  const FootConfig& c = config_.feet;
+  if (!c.enabled) return;
+  feet_.clear();
+  for (std::uint32_t i : image_.order()) {
+    if (!ground_result_.ground[i]) continue;
+    const int r = image_.row(i);
+    if (r + c.rings >= image_.rows()) continue;
+    std::uint32_t below = i;
+    bool wall = true;
+    for (int up = 1; up <= c.rings && wall; ++up) {
+      const std::int64_t j = nearest_in_row(image_, r + up, image_.column(i), image_.azimuth(i));
+      wall = j >= 0 && !ground_result_.ground[static_cast<std::size_t>(j)] &&
+             std::fabs(image_.range_xy(static_cast<std::uint32_t>(j)) - image_.range_xy(below)) < c.max_offset_m &&
+             image_.z(static_cast<std::uint32_t>(j)) > image_.z(below);
+      if (wall) below = static_cast<std::uint32_t>(j);
+    }
+    if (wall) feet_.push_back(i);
+  }
+  for (std::uint32_t i : feet_) ground_result_.ground[i] = 0;
+}
+
+void RuleBasedLabeller::label(const Scan& scan, std::vector<semantic::LabelWord>& out) {
+  using namespace semantic;
+  auto t = Clock::now();
+  image_.build(scan, config_.range_image);
+  timings_.range_image_ms = ms_since(t);
+  ground_.segment(image_, ground_result_);
+  release_feet();
+  timings_.ground_ms = ms_since(t);
+
+  mark_outliers();
+  const std::size_t n = image_.point_count();
+  // Roughness of objects and of the ground in one pass, each from its own returns.
+  mask_.assign(n, 0);
+  group_.assign(n, 0);
+  for (std::uint32_t i : image_.order()) {
+    mask_[i] = !ground_result_.ground[i] && !outlier_[i];
+    group_[i] = ground_result_.ground[i] ? 2 : mask_[i];
+  }
+  compute_roughness(image_, group_, config_.roughness, roughness_);
+  texture_.assign(n, kTextureUnknown);
+  ground_rough_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const float r = roughness_[i];
+    if (r < 0.0F) continue;
+    if (group_[i] == 2) {
+      const float rough_min = config_.texture.rough_min_m + config_.texture.rough_min_per_m * image_.range(static_cast<std::uint32_t>(i));
+      ground_rough_[i] = r > rough_min ? 1 : 0;
+      continue;
+    }
+    const TextureConfig& tex = config_.texture;
+    const float range = image_.range(static_cast<std::uint32_t>(i));
+    if (r < tex.smooth_max_m + tex.smooth_max_per_m * range) {
+      texture_[i] = kSmooth;
+    } else if (r > tex.rough_min_m + tex.rough_min_per_m * range) {
+      texture_[i] = kRough;
+    }
+  }
+  clustering_.cluster(image_, mask_, clusters_);
+  ground_classifier_.classify(image_, ground_result_.ground, ground_rough_, ground_class_);
+  timings_.segments_ms = ms_since(t);
+
+  extractor_.compute(scan, image_, clusters_, ground_result_.height_m, texture_, features_);
+  segment_class_.resize(features_.size());
+  segment_mixed_.resize(features_.size());
+  bool any_mixed = false;
+  const MixedSegmentConfig& mixed = config_.mixed;
+  for (std::size_t s = 0; s < features_.size(); ++s) {
+    const SegmentFeatures& f = features_[s];
+    const std::uint16_t id = classify_segment(f, config_.classifier);
+    segment_class_[s] = id;
+    const bool splittable = id == kBuilding || id == kVegetation || id == kFence || id == kOtherObject;
+    segment_mixed_[s] = splittable && f.count >= mixed.min_points && f.smooth_fraction >= mixed.min_fraction &&
+                        f.rough_fraction >= mixed.min_fraction;
+    any_mixed = any_mixed || segment_mixed_[s];
+  }
+  if (any_mixed) vote_.build(image_, texture_);
+  poles_.detect(image_, clusters_, ground_result_.height_m, pole_stacks_);
+
+  out.assign(n, make_label(kUnlabeled));
+  for (std::uint32_t i : image_.order()) {
+    if (ground_result_.ground[i]) {
+      out[i] = make_label(ground_class_[i]);
+    } else if (outlier_[i]) {
+      out[i] = make_label(kOutlier);
+    } else {
+      const std::int32_t s = clusters_.segment[i];
+      std::uint16_t id = segment_class_[static_cast<std::size_t>(s)];
+      if (segment_mixed_[static_cast<std::size_t>(s)]) {
+        const int v = vote_.vote(image_.row(i), image_.column(i), mixed.half_rows, mixed.half_columns);
+        if (v > 0) id = kBuilding;
+        if (v < 0) id = kVegetation;
+      }
+      // A pole-like stack inside a larger segment: a trunk under foliage, else a pole.
+      const std::uint16_t seg_id = segment_class_[static_cast<std::size_t>(s)];
+      if (pole_stacks_.stack[i] >= 0 && (seg_id == kVegetation || seg_id == kBuilding || seg_id == kFence || seg_id == kOtherObject)) {
+        id = seg_id == kVegetation ? kTrunk : kPole;
+      }
+      const auto instance = static_cast<std::uint16_t>(is_movable(id) ? std::min<std::int32_t>(s + 1, 0xFFFF) : 0);
+      out[i] = make_label(id, instance);
+    }
+  }
+  timings_.classify_ms = ms_since(t);
+}
+
+}  // namespace saloam::labeller

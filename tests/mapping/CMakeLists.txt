@@ -1,0 +1,8 @@
+saloam_add_test(test_cube_map SOURCES test_cube_map.cpp LIBS saloam_map LABELS asan)
+saloam_add_test(test_map_export SOURCES test_map_export.cpp LIBS saloam_map LABELS asan)
+saloam_add_test(test_map_fit SOURCES test_map_fit.cpp LIBS saloam_mapping)
+saloam_add_test(test_visibility_image SOURCES test_visibility_image.cpp LIBS saloam_mapping LABELS asan)
+saloam_add_test(test_dynamic_filter SOURCES test_dynamic_filter.cpp LIBS saloam_mapping LABELS asan)
+saloam_add_test(test_frame_to_map SOURCES test_frame_to_map.cpp synthetic_scene.cpp LIBS saloam_mapping TIMEOUT 900)
+saloam_add_benchmark(bench_mapping SOURCES bench_mapping.cpp LIBS saloam_mapping saloam_kitti)
+saloam_add_test(test_local_map SOURCES test_local_map.cpp LIBS saloam_mapping LABELS asan)
