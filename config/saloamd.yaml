@@ -184,6 +184,150 @@ odometry:
     # 1000. Default: 10.
     rotation_lever_m: 10
 
+# The method's second half: frame-to-map and filter 2, on its own thread (docs/mapping.md).
+mapping:
+  # Off: the poses are odometry alone (dead reckoning). Default: true.
+  enabled: true
+  # Down-sampling of the scan's edges before matching, m. Range: 0.01 to 10. Default: 0.4.
+  edge_voxel_m: 0.4
+  # ... of its planes, m. Range: 0.01 to 10. Default: 0.8.
+  plane_voxel_m: 0.8
+  # 5 nearest neighbours accepted if the 5th is closer than this, m^2. Range: 0.01 to 100.
+  # Default: 1.
+  max_fifth_squared_m2: 1
+  # k-d trees hold map points within sqrt(max_fifth_squared_m2) + this of a feature; negative:
+  # the whole local map, m. Range: -1 to 100. Default: 1.
+  footprint_margin_m: 1
+  # Association and solve rounds. Range: 1 to 20. Default: 2.
+  rounds: 2
+  # A later round keeps a correspondence when its feature moved less than this, m. Range: 0 to
+  # 10. Default: 0.05.
+  research_distance_m: 0.05
+  # Ceres iterations per round. Range: 1 to 100. Default: 4.
+  iterations_per_round: 4
+  # Huber loss scale, m. Range: 0.0001 to 10. Default: 0.1.
+  huber_m: 0.1
+  # Solve only with more local edge points. Range: 0 to 1000000. Default: 10.
+  min_local_edges: 10
+  # ... and more local plane points. Range: 0 to 1000000. Default: 50.
+  min_local_planes: 50
+  # Flag the pose when a round finds fewer correspondences. Range: 0 to 100000. Default: 10.
+  warn_below_correspondences: 10
+
+  # Line and plane tests of the 5 neighbours.
+  fit:
+    # A line if the largest scatter eigenvalue exceeds this times the second. Range: 1 to 1000.
+    # Default: 3.
+    line_eigen_ratio: 3
+    # The residual's points: centroid +- this, m. Range: 0.001 to 10. Default: 0.1.
+    line_half_length_m: 0.1
+    # A plane if every neighbour is within this of it, m. Range: 0.001 to 10. Default: 0.2.
+    plane_max_distance_m: 0.2
+
+  # Degenerate directions of mapping's solve.
+  degeneracy:
+    # A direction whose information eigenvalue is below this is degenerate (about: constraints).
+    # Range: 0 to 1000000000. Default: 20.
+    min_eigenvalue: 20
+    # Rotations are weighed as the displacement they cause at this distance, m. Range: 0.1 to
+    # 1000. Default: 10.
+    rotation_lever_m: 10
+
+  # The cube map (A-LOAM's window).
+  map:
+    # Cube edge of the map window, m. Range: 1 to 1000. Default: 50.
+    cube_m: 50
+    # Cubes of the window along x. Range: 3 to 201. Default: 21.
+    width: 21
+    # Cubes of the window along y. Range: 3 to 201. Default: 21.
+    height: 21
+    # Cubes of the window along z. Range: 3 to 201. Default: 11.
+    depth: 11
+    # Re-centre the window when the sensor is this close to a border, cubes. Range: 1 to 100.
+    # Default: 3.
+    recentre_margin: 3
+    # Local map: cubes either side of the sensor along x. Range: 0 to 100. Default: 2.
+    local_half_width: 2
+    # Local map: cubes either side along y. Range: 0 to 100. Default: 2.
+    local_half_height: 2
+    # Local map: cubes either side along z. Range: 0 to 100. Default: 1.
+    local_half_depth: 1
+    # Cubes farther than this from the sensor's (x or y) are freed (bounded memory), cubes.
+    # Range: 0 to 100. Default: 4.
+    retain_half_width: 4
+    # Voxel of the edge map, m. Range: 0.01 to 10. Default: 0.4.
+    edge_voxel_m: 0.4
+    # Voxel of the plane map, m. Range: 0.01 to 10. Default: 0.8.
+    plane_voxel_m: 0.8
+    # A voxel's centroid counts as at most this many points when new points merge into it.
+    # Range: 1 to 100000. Default: 1.
+    merge_weight_cap: 1
+
+  # Filter 2: map points of moving objects are removed (docs/mapping.md).
+  dynamic_filter:
+    # Filter 2 on: map points seen through or relabelled lose stability and go. Default: true.
+    enabled: true
+    # A supporting correspondence's residual after the solve is below this, m. Range: 0 to 10.
+    # Default: 0.3.
+    max_support_residual_m: 0.3
+    # A movable cluster is inserted at once when this share of its features is supported. Range:
+    # 0 to 1. Default: 0.5.
+    min_supported_fraction: 0.5
+    # Pending clusters without evidence this long are dropped, scans. Range: 0 to 1000. Default:
+    # 3.
+    pending_max_scans: 3
+    # Stability of a new map point, log-odds. Range: -100 to 100. Default: 0.
+    initial_log_odds: 0
+    # Added when seen again at its range with its label group, log-odds. Range: 0 to 100.
+    # Default: 0.4.
+    hit_log_odds: 0.4
+    # Subtracted when a ray passed through it to a farther return, log-odds. Range: 0 to 100.
+    # Default: 0.5.
+    see_through_log_odds: 0.5
+    # Subtracted: another label at a movable point's range, log-odds. Range: 0 to 100. Default:
+    # 1.
+    movable_label_penalty: 1
+    # Subtracted: another label at a static point's range, log-odds. Range: 0 to 100. Default:
+    # 0.
+    static_label_penalty: 0
+    # Stability cap, log-odds. Range: 0 to 1000. Default: 3.
+    max_log_odds: 3
+    # Stability cap of movable-class points, log-odds. Range: 0 to 1000. Default: 1.
+    movable_max_log_odds: 1
+    # Points below are deleted, log-odds. Range: -1000 to 0. Default: -1.
+    delete_below_log_odds: -1
+    # "At its range": within this ..., m. Range: 0 to 10. Default: 0.3.
+    range_margin_m: 0.3
+    # ... plus this share of the point's range. Range: 0 to 1. Default: 0.02.
+    range_margin_fraction: 0.02
+    # Map points farther from the sensor are not scored, m. Range: 1 to 200. Default: 60.
+    max_check_range_m: 60
+
+  # The range image filter 2 reads.
+  visibility:
+    # Column width, deg. Range: 0.01 to 10. Default: 0.4.
+    azimuth_bin_deg: 0.4
+    # Closer returns are ignored, m. Range: 0 to 50. Default: 2.
+    min_range_m: 2
+    # Farther returns are ignored, m. Range: 1 to 200. Default: 120.
+    max_range_m: 120
+    # Every n-th return of a ring estimates the ring's elevation. Range: 1 to 1000. Default: 8.
+    elevation_sample_stride: 8
+
+# The published pose: map correction * odometry, its covariance and flags.
+pose:
+  # Standard deviation of one point residual (covariance scale), m. Range: 0.0001 to 10.
+  # Default: 0.05.
+  residual_sigma_m: 0.05
+  # Variance of a direction nothing constrains, m^2 or rad^2. Range: 1 to 1000000000000.
+  # Default: 10000.
+  max_variance: 10000
+  # Lever of the information's rotation scaling, m. Range: 0.1 to 1000. Default: 10.
+  rotation_lever_m: 10
+  # A map correction older than this marks the pose mapping-lagging, scans. Range: 0 to 1000.
+  # Default: 2.
+  max_correction_age_scans: 2
+
 # Odometry and mapping threads.
 pipeline:
   # real-time drops scans when a stage lags; lockstep never drops (replays); auto: lockstep only
@@ -191,6 +335,15 @@ pipeline:
   mode: auto
   # Scans queued between decoder and labeller (power of two). Range: 1 to 64. Default: 4.
   scan_queue: 4
+  # Scans waiting for odometry (power of two); real time: more are dropped, the oldest first.
+  # Range: 1 to 64. Default: 4.
+  input_capacity: 4
+  # Scans waiting for mapping (power of two); real time: more are dropped and poses flagged
+  # mapping-lagging. Range: 1 to 64. Default: 2.
+  mapping_capacity: 2
+  # Poses waiting for the publisher (power of two, more than 2 * input_capacity + 2). Range: 4
+  # to 4096. Default: 64.
+  result_capacity: 64
 
 # Pose frames on CAN (docs/can.md, config/saloam.dbc).
 can:
@@ -264,14 +417,14 @@ supervisor:
   # Supervisor period, ms. Range: 5 to 1000. Default: 20.
   tick_ms: 20
 
-# Map export (SIGUSR1, systemctl reload).
+# Map export at shutdown.
 map:
   # Map file, relative to $STATE_DIRECTORY (systemd) or the working directory. Default:
   # "map.pcd".
   path: "map.pcd"
   # Binary PCD (PCL) or binary little-endian PLY. One of: pcd, ply. Default: pcd.
   format: pcd
-  # Also save the map when stopping. Default: false.
+  # Save the map when stopping (SIGTERM, SIGINT, the end of a replay). Default: false.
   save_on_shutdown: false
 
 # Logging (hot threads never call the logger: they queue events).

@@ -62,6 +62,8 @@ listen_pid=""
 echo "demo: saloam-listen: $(grep '^summary:' "$out/listen.txt")"
 
 echo "demo: evaluating $out/estimate.tum against the ground truth $out/drive.gt_tum.txt"
-"$bin/saloam-eval" --ref "$out/drive.gt_tum.txt" --est "$out/estimate.tum" --align se3 --plot "$out/trajectory.png"
+# Both trajectories start at the identity (world = the LiDAR at the first scan): no alignment
+# (an SE(3) fit of a nearly straight path cannot fix the roll about it).
+"$bin/saloam-eval" --ref "$out/drive.gt_tum.txt" --est "$out/estimate.tum" --align none --plot "$out/trajectory.png"
 echo "demo: outputs in $out/: trajectory.png (estimate vs ground truth), estimate.tum (the poses received over"
 echo "      UDP), saloamd.log, drive.pcap + drive.labels + drive.gt_tum.txt (the simulated drive), scan.png, map.png"

@@ -33,9 +33,9 @@ std::uint64_t udp_dropped(const udp_pose::UdpCounters& c) {
   return c.dropped_queue_full + c.dropped_unreachable + c.dropped_other;
 }
 
-PipelineConfig pipeline_config(const settings::DaemonConfig&, const RunMode& mode) {
-  PipelineConfig config;
-  config.mode = mode.lossless ? PipelineMode::kLockstep : PipelineMode::kRealTime;
+pipeline::PipelineConfig pipeline_config(const settings::DaemonConfig& daemon, const RunMode& mode) {
+  pipeline::PipelineConfig config = daemon.method;
+  config.mode = mode.lossless ? pipeline::PipelineMode::kLockstep : pipeline::PipelineMode::kRealTime;
   return config;
 }
 
@@ -103,7 +103,7 @@ Daemon::Daemon(settings::DaemonConfig config)
 
   // Threads inherit the creating thread's name: the pipeline's threads are "saloam-pipeline".
   name_this_thread("saloam-pipeline");
-  pipeline_ = std::make_unique<Pipeline>(pipeline_config(c, mode_));
+  pipeline_ = std::make_unique<pipeline::Pipeline>(pipeline_config(c, mode_));
   name_this_thread("saloamd");
 
   ReceiverConfig receiver;
@@ -166,7 +166,11 @@ void Daemon::supervise() {
       reason = fmt::format("SIG{}", name ? name : "?");
       break;
     }
-    if (signal == DaemonSignal::kSaveMap) save_map("SIGUSR1");
+    if (signal == DaemonSignal::kSaveMap) {
+      // core/pipeline hands out its map only once mapping has stopped (no snapshot while running).
+      spdlog::warn("SIGUSR1: the map cannot be read while mapping runs; it is saved at shutdown when "
+                   "map.save_on_shutdown is true ({})", config_.map.save_on_shutdown ? "it is" : "it is not");
+    }
     tick(monotonic_ns());
     if (const auto error = receiver_->error()) {
       spdlog::error("{}: {}", source_->describe(), *error);

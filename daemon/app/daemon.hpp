@@ -18,7 +18,7 @@
 #include "daemon/app/decoder_stage.hpp"
 #include "daemon/app/doorbell.hpp"
 #include "daemon/app/label_stage.hpp"
-#include "daemon/app/pipeline_port.hpp"
+#include "core/pipeline/pipeline.hpp"
 #include "daemon/app/publisher_stage.hpp"
 #include "daemon/app/receiver.hpp"
 #include "daemon/app/scan_labeller.hpp"
@@ -88,7 +88,7 @@ class Daemon {
   logging::EventQueue receiver_events_, decoder_events_, labels_events_, publisher_events_;
   StageControl receiver_control_, decoder_control_, labels_control_, publisher_control_;
   std::unique_ptr<ScanLabeller> labeller_;
-  std::unique_ptr<Pipeline> pipeline_;
+  std::unique_ptr<pipeline::Pipeline> pipeline_;
   std::unique_ptr<can::CanPublisher> can_;
   std::unique_ptr<udp_pose::UdpPublisher> udp_;
   std::unique_ptr<udp_pose::UdpPublisher> status_udp_;  // the supervisor's own socket

@@ -8,7 +8,7 @@
 namespace saloam::app {
 
 LabelStage::LabelStage(ScanQueue& scans, Doorbell& own_bell, const StageControl& upstream, ScanLabeller& labeller,
-                       Pipeline& pipeline, logging::EventQueue& events, StageControl& control)
+                       pipeline::Pipeline& pipeline, logging::EventQueue& events, StageControl& control)
     : scans_(scans),
       own_bell_(&own_bell),
       upstream_(&upstream),
@@ -29,7 +29,7 @@ LabelSource LabelStage::label_source_of(std::uint64_t scan_sequence) const {
 
 void LabelStage::run(std::stop_token stop) {
   name_this_thread("saloam-labels");
-  ScanInput input;
+  pipeline::ScanInput input;
   while (!stop.stop_requested()) {
     control_->beat(stop, *events_);
     const bool upstream_done = upstream_->finished();
@@ -46,7 +46,7 @@ void LabelStage::run(std::stop_token stop) {
       source = labeller_->label(input.scan, input.labels, input.label_kind);
     } catch (const std::exception& e) {
       input.labels.clear();
-      input.label_kind = PipelineLabelKind::kNone;
+      input.label_kind = preprocess::LabelKind::kNone;
       label_failures_.store(label_failures_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
       events_->push(logging::EventCode::kLabelError, static_cast<std::int64_t>(input.scan.sequence), 0, e.what());
     }

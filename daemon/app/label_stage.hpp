@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "daemon/app/decoder_stage.hpp"
-#include "daemon/app/pipeline_port.hpp"
+#include "core/pipeline/pipeline.hpp"
 #include "daemon/app/scan_labeller.hpp"
 
 namespace saloam::app {
@@ -17,7 +17,7 @@ namespace saloam::app {
 class LabelStage {
  public:
   LabelStage(ScanQueue& scans, Doorbell& own_bell, const StageControl& upstream, ScanLabeller& labeller,
-             Pipeline& pipeline, logging::EventQueue& events, StageControl& control);
+             pipeline::Pipeline& pipeline, logging::EventQueue& events, StageControl& control);
 
   void start();
   void stop() { thread_.stop(); }
@@ -34,7 +34,7 @@ class LabelStage {
   Doorbell* own_bell_;
   const StageControl* upstream_;
   ScanLabeller* labeller_;
-  Pipeline* pipeline_;
+  pipeline::Pipeline* pipeline_;
   logging::EventQueue* events_;
   StageControl* control_;
   std::atomic<std::uint64_t> label_failures_{0};

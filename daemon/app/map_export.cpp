@@ -1,11 +1,22 @@
 #include "daemon/app/map_export.hpp"
 
-#include <stdexcept>
+#include <chrono>
+
+#include "core/map/map_export.hpp"
+#include "daemon/app/atomic_file.hpp"
 
 namespace saloam::app {
 
-MapExportSummary export_map(Pipeline&, const std::filesystem::path& path, settings::MapFormatChoice) {
-  throw std::runtime_error(path.string() + ": the stand-in pipeline has no map (core/pipeline is not merged yet)");
+MapExportSummary export_map(const pipeline::Pipeline& pipeline, const std::filesystem::path& path,
+                            settings::MapFormatChoice format) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<map::ExportedPoint> points = map::collect_points(pipeline.mapping().map());
+  const map::MapFormat file_format = format == settings::MapFormatChoice::kPly ? map::MapFormat::kPly : map::MapFormat::kPcd;
+  write_atomically(path, [&](const std::filesystem::path& temporary) { map::write_map(points, temporary, file_format); });
+  MapExportSummary summary;
+  summary.points = points.size();
+  summary.elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return summary;
 }
 
 }  // namespace saloam::app

@@ -1,11 +1,12 @@
 #pragma once
-// Saving the pipeline's map (SIGUSR1, and at shutdown when configured), atomically.
-// STAND-IN: the stand-in pipeline has no map; export_map says so.
+// Saving mapping's map (at shutdown, map.save_on_shutdown), atomically, in core/map's PCD or PLY.
+// core/pipeline gives the map only once its threads are stopped (Pipeline::mapping() after
+// join()): a SIGUSR1 while running is refused until the pipeline offers a snapshot.
 
 #include <cstdint>
 #include <filesystem>
 
-#include "daemon/app/pipeline_port.hpp"
+#include "core/pipeline/pipeline.hpp"
 #include "daemon/settings/daemon_config.hpp"
 
 namespace saloam::app {
@@ -15,8 +16,9 @@ struct MapExportSummary {
   double elapsed_ms = 0.0;
 };
 
-/// Writes the map to `path` (temporary file, fsync, rename). Throws std::runtime_error naming
-/// the path and the reason.
-MapExportSummary export_map(Pipeline& pipeline, const std::filesystem::path& path, settings::MapFormatChoice format);
+/// Writes the map of a joined pipeline to `path` (temporary file, fsync, rename). Throws
+/// std::runtime_error naming the path and the reason.
+MapExportSummary export_map(const pipeline::Pipeline& pipeline, const std::filesystem::path& path,
+                            settings::MapFormatChoice format);
 
 }  // namespace saloam::app

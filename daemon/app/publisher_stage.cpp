@@ -11,7 +11,7 @@ namespace {
 constexpr std::chrono::microseconds kPollInterval{500};
 }  // namespace
 
-PublisherStage::PublisherStage(Pipeline& pipeline, const StageControl& upstream, const LabelStage& labels,
+PublisherStage::PublisherStage(pipeline::Pipeline& pipeline, const StageControl& upstream, const LabelStage& labels,
                                can::CanPublisher* can, udp_pose::UdpPublisher* udp, logging::EventQueue& events,
                                StageControl& control, bool measure_latency, HeldPoseConfig held)
     : pipeline_(&pipeline),
@@ -44,7 +44,7 @@ void PublisherStage::publish_held(std::int64_t now_ns) {
   held_.store(held_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
 }
 
-void PublisherStage::publish(ScanResult& result) {
+void PublisherStage::publish(pipeline::ScanResult& result) {
   PoseEstimate& pose = result.pose;
   pose.label_source = labels_->label_source_of(pose.scan_sequence);
   const std::int64_t origin_ns = pose.host_stamp_ns;
@@ -70,7 +70,7 @@ void PublisherStage::publish(ScanResult& result) {
 
 void PublisherStage::run(std::stop_token stop) {
   name_this_thread("saloam-publish");
-  ScanResult result;
+  pipeline::ScanResult result;
   while (!stop.stop_requested()) {
     control_->beat(stop, *events_);
     if (pipeline_->try_pop(result)) {

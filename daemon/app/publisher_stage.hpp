@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "daemon/app/label_stage.hpp"
-#include "daemon/app/pipeline_port.hpp"
+#include "core/pipeline/pipeline.hpp"
 #include "daemon/app/stage_control.hpp"
 #include "daemon/status/latency_histogram.hpp"
 #include "drivers/can/can_publisher.hpp"
@@ -36,7 +36,7 @@ class PublisherStage {
   /// `can` / `udp` may be null (disabled). `upstream`: the labeller (after it finished, the
   /// pipeline's results end). `measure_latency` off for lossless replays, whose host stamps
   /// are capture times.
-  PublisherStage(Pipeline& pipeline, const StageControl& upstream, const LabelStage& labels, can::CanPublisher* can,
+  PublisherStage(pipeline::Pipeline& pipeline, const StageControl& upstream, const LabelStage& labels, can::CanPublisher* can,
                  udp_pose::UdpPublisher* udp, logging::EventQueue& events, StageControl& control,
                  bool measure_latency = true, HeldPoseConfig held = {});
 
@@ -54,11 +54,11 @@ class PublisherStage {
 
  private:
   void run(std::stop_token stop);
-  void publish(ScanResult& result);
+  void publish(pipeline::ScanResult& result);
   void send(const PoseEstimate& pose);
   void publish_held(std::int64_t now_ns);
 
-  Pipeline* pipeline_;
+  pipeline::Pipeline* pipeline_;
   const StageControl* upstream_;
   const LabelStage* labels_;
   can::CanPublisher* can_;

@@ -1,16 +1,15 @@
 #pragma once
-// Labels for one scan, as configured (labels.source): none, the rule-based labeller, or the
-// label sidecar of a simulated capture. STAND-IN: until core/labeller and the sidecar reader
-// (task F) are merged, only `none` exists; make_scan_labeller refuses the others by name.
+// Labels for one scan, as configured (labels.source): none, the rule-based labeller
+// (core/labeller, labels without motion), or the label sidecar of a simulated capture
+// (core/semantic, ground truth with motion).
 
 #include <cstdint>
 #include <memory>
-#include <string>
 #include <vector>
 
+#include "core/pipeline/pipeline.hpp"
 #include "core/pose/pose_estimate.hpp"
 #include "core/scan/scan.hpp"
-#include "daemon/app/pipeline_port.hpp"
 #include "daemon/settings/daemon_config.hpp"
 
 namespace saloam::app {
@@ -21,7 +20,7 @@ class ScanLabeller {
   /// Fills `words` (one per point, reusing its storage) and `kind`; returns the source used.
   /// Throws std::runtime_error naming the scan when labels cannot be had (the scan then goes
   /// on unlabelled).
-  virtual LabelSource label(const Scan& scan, std::vector<std::uint32_t>& words, PipelineLabelKind& kind) = 0;
+  virtual LabelSource label(const Scan& scan, std::vector<std::uint32_t>& words, preprocess::LabelKind& kind) = 0;
   virtual LabelSource source() const = 0;
 };
 

@@ -55,6 +55,7 @@ settings::DaemonConfig effective_config(const Options& options, bool config_give
     config.labels.kind = settings::LabelKind::kRules;
   } else if (options.labels == "none") {
     config.labels.kind = settings::LabelKind::kNone;
+    config.method.odometry.features.mode = features::FeatureMode::kGeometric;  // no labels: A-LOAM's features
   } else if (!options.labels.empty()) {
     config.labels.kind = settings::LabelKind::kSidecar;
     config.labels.sidecar = std::filesystem::absolute(options.labels).string();

@@ -167,13 +167,26 @@ void bind(ConfigVisitor& v, DaemonConfig& c) {
     s.value("sidecar", c.labels.sidecar, "Label sidecar for labels.source sidecar, relative to this file");
   });
   v.section("odometry", "The method's first half: filter 1, features, scan-to-scan odometry (docs/odometry.md).",
-            [&](ConfigVisitor& s) { bind_odometry(s, c.odometry); });
+            [&](ConfigVisitor& s) { bind_odometry(s, c.method.odometry); });
+  v.section("mapping", "The method's second half: frame-to-map and filter 2, on its own thread (docs/mapping.md).",
+            [&](ConfigVisitor& s) { bind_mapping(s, c.method); });
+  v.section("pose", "The published pose: map correction * odometry, its covariance and flags.",
+            [&](ConfigVisitor& s) { bind_pose(s, c.method.pose); });
   v.section("pipeline", "Odometry and mapping threads.", [&](ConfigVisitor& s) {
     enum_choice(s, "mode", c.pipeline.mode, kPipelineModes,
                 "real-time drops scans when a stage lags; lockstep never drops (replays); auto: lockstep only for a "
                 "pcap at rate max");
     s.value("scan_queue", c.pipeline.scan_queue, 1U, 64U, "Scans queued between decoder and labeller (power of two)");
     if (s.loading() && !is_power_of_two(c.pipeline.scan_queue)) s.fail("scan_queue", "must be a power of two");
+    s.value("input_capacity", c.method.input_capacity, 1U, 64U,
+            "Scans waiting for odometry (power of two); real time: more are dropped, the oldest first");
+    if (s.loading() && !is_power_of_two(c.method.input_capacity)) s.fail("input_capacity", "must be a power of two");
+    s.value("mapping_capacity", c.method.mapping_capacity, 1U, 64U,
+            "Scans waiting for mapping (power of two); real time: more are dropped and poses flagged mapping-lagging");
+    if (s.loading() && !is_power_of_two(c.method.mapping_capacity)) s.fail("mapping_capacity", "must be a power of two");
+    s.value("result_capacity", c.method.result_capacity, 4U, 4096U,
+            "Poses waiting for the publisher (power of two, more than 2 * input_capacity + 2)");
+    if (s.loading() && !is_power_of_two(c.method.result_capacity)) s.fail("result_capacity", "must be a power of two");
   });
   v.section("can", "Pose frames on CAN (docs/can.md, config/saloam.dbc).", [&](ConfigVisitor& s) { bind_can(s, c); });
   v.section("udp", "Pose and status datagrams.", [&](ConfigVisitor& s) { bind_udp(s, c); });
@@ -192,10 +205,10 @@ void bind(ConfigVisitor& v, DaemonConfig& c) {
             "A stage with pending work and no progress for this long is stalled: watchdog pings stop, ms");
     s.value("tick_ms", c.supervisor.tick_ms, 5U, 1000U, "Supervisor period, ms");
   });
-  v.section("map", "Map export (SIGUSR1, systemctl reload).", [&](ConfigVisitor& s) {
+  v.section("map", "Map export at shutdown.", [&](ConfigVisitor& s) {
     s.value("path", c.map.path, "Map file, relative to $STATE_DIRECTORY (systemd) or the working directory");
     enum_choice(s, "format", c.map.format, kMapFormats, "Binary PCD (PCL) or binary little-endian PLY");
-    s.value("save_on_shutdown", c.map.save_on_shutdown, "Also save the map when stopping");
+    s.value("save_on_shutdown", c.map.save_on_shutdown, "Save the map when stopping (SIGTERM, SIGINT, the end of a replay)");
   });
   v.section("logging", "Logging (hot threads never call the logger: they queue events).", [&](ConfigVisitor& s) {
     s.choice("level", c.logging.level, {"trace", "debug", "info", "warn", "error"}, "Lowest level logged");
@@ -263,6 +276,12 @@ void validate(const DaemonConfig& c) {
     if (c.input.kind != InputKind::kPcap)
       fail("labels.source: a sidecar labels one capture; it needs input.source pcap (the live sensor has none)");
   }
+  if (c.labels.kind == LabelKind::kNone && c.method.odometry.features.mode == features::FeatureMode::kSemantic)
+    fail("labels.source, odometry.features.mode: semantic features need labels: use labels.source rules or "
+         "odometry.features.mode geometric");
+  if (c.method.result_capacity <= 2 * c.method.input_capacity + 2)
+    fail("pipeline.result_capacity: must be more than 2 * pipeline.input_capacity + 2 (the publisher would make "
+         "odometry wait)");
   if (c.pipeline.mode == PipelineModeChoice::kLockstep && c.input.kind == InputKind::kUdp)
     fail("pipeline.mode: lockstep waits for slow stages, which a live sensor cannot: use real-time or auto");
   if (c.can_enabled) {

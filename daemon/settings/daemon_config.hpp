@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/odometry/lidar_odometry.hpp"
+#include "core/pipeline/pipeline.hpp"
 #include "core/ring/full_policy.hpp"
 #include "daemon/config/yaml_reader.hpp"
 #include "daemon/settings/config_visitor.hpp"
@@ -86,7 +86,7 @@ enum class MapFormatChoice : std::uint8_t { kPcd, kPly };
 struct MapSaveConfig {
   std::string path = "map.pcd";  ///< relative to $STATE_DIRECTORY (systemd) or the working directory
   MapFormatChoice format = MapFormatChoice::kPcd;
-  bool save_on_shutdown = false;  ///< also save at SIGTERM/SIGINT (SIGUSR1 always saves)
+  bool save_on_shutdown = false;  ///< save when stopping (the pipeline gives its map only then)
 };
 
 struct LoggingConfig {
@@ -110,7 +110,9 @@ struct DaemonConfig {
   velodyne::DecoderConfig decoder;
   velodyne::ScanAssemblerConfig assembler;
   LabelsConfig labels;
-  odometry::LidarOdometryConfig odometry;  ///< filter 1, features, frame-to-frame
+  /// The method (core/pipeline): odometry, mapping, the published pose, queue sizes. Its `mode` is
+  /// not a key: the daemon sets it from pipeline.mode and the input (run_mode).
+  pipeline::PipelineConfig method;
   PipelineSettings pipeline;
   can::CanPublisherConfig can;
   bool can_enabled = true;

@@ -112,6 +112,8 @@ TEST(DaemonConfig, OutOfRangeIsRefused) {
             "bad.yaml: status.sensor_timeout_ms (line 2): 5 is outside [10, 60000]");
   EXPECT_EQ(error_of("decoder:\n  max_range_m: 200\n"), "bad.yaml: decoder.max_range_m (line 2): 200 is outside [1, 131]");
   EXPECT_EQ(error_of("input:\n  ring_packets: 1000\n"), "bad.yaml: input.ring_packets (line 2): must be a power of two");
+  EXPECT_EQ(error_of("mapping:\n  dynamic_filter:\n    min_supported_fraction: 2\n"),
+            "bad.yaml: mapping.dynamic_filter.min_supported_fraction (line 3): 2 is outside [0, 1]");
 }
 
 TEST(DaemonConfig, BadChoiceIsRefused) {
@@ -137,6 +139,12 @@ TEST(DaemonConfig, InconsistentCombinationsAreRefused) {
   EXPECT_EQ(error_of("udp:\n  status_port: 5600\n"), "udp.status_port 5600: must differ from udp.pose_port");
   EXPECT_EQ(error_of("labels:\n  source: sidecar\n"),
             "labels.sidecar: labels.source is sidecar but no sidecar file is given");
+  EXPECT_EQ(error_of("labels:\n  source: none\n"),
+            "labels.source, odometry.features.mode: semantic features need labels: use labels.source rules or "
+            "odometry.features.mode geometric");
+  EXPECT_EQ(error_of("pipeline:\n  input_capacity: 32\n"),
+            "pipeline.result_capacity: must be more than 2 * pipeline.input_capacity + 2 (the publisher would make "
+            "odometry wait)");
   EXPECT_EQ(error_of("pipeline:\n  mode: lockstep\n"),
             "pipeline.mode: lockstep waits for slow stages, which a live sensor cannot: use real-time or auto");
   EXPECT_EQ(error_of("can:\n  enabled: false\nudp:\n  enabled: false\n"),

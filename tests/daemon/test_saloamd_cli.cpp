@@ -79,7 +79,8 @@ TEST(SaloamdCli, BadInputExitsTwoNamingTheKey) {
 TEST(SaloamdCli, AnAddressThatCannotBeBoundIsARuntimeErrorNamingIt) {
   const auto folder = test_folder("cli-port-input");
   const auto config = folder / "saloamd.yaml";
-  std::ofstream(config) << "input:\n  udp:\n    bind_address: \"192.0.2.1\"\nlabels:\n  source: none\ncan:\n  enabled: false\n";
+  std::ofstream(config) << "input:\n  udp:\n    bind_address: \"192.0.2.1\"\nlabels:\n  source: none\n"
+                        << "odometry:\n  features:\n    mode: geometric\ncan:\n  enabled: false\n";
   const auto run = saloamd({"--config", config.string()}, "port-run");
   EXPECT_EQ(run.status, 1) << run.err;  // 192.0.2.1 (TEST-NET-1) is no local address
   EXPECT_NE(run.err.find("192.0.2.1"), std::string::npos) << run.err;

@@ -61,10 +61,18 @@ TEST(SaloamdUdp, ReplayThroughTheDaemonToTheListener) {
   EXPECT_NE(log.find("first scan decoded"), std::string::npos) << log;
   EXPECT_NE(log.find("ready: sockets bound and the first scan decoded"), std::string::npos) << log;
   EXPECT_NE(log.find("stopping: SIGTERM"), std::string::npos) << log;
+  const std::uint64_t scans = number_after(log, "packets, ");
   const std::uint64_t published = number_after(log, "scans, ");
   // 20.5 turns from azimuth 0: the partial first half-turn is dropped, 20 whole turns follow.
-  EXPECT_GE(published, 19U) << log;
-  EXPECT_LE(published, 21U) << log;
+  EXPECT_GE(scans, 19U) << log;
+  EXPECT_LE(scans, 21U) << log;
+  // Real time: scans that arrive while odometry is busy (the first ones warm up) are dropped at
+  // the pipeline's input and counted; every other scan is published.
+  const std::string final_status = log.substr(log.rfind("status: "));
+  const std::uint64_t odometry_drops =
+      final_status.find("odometry ") == std::string::npos ? 0 : number_after(final_status, "odometry ");
+  EXPECT_EQ(published + odometry_drops, scans) << log;
+  EXPECT_GE(published, scans / 2) << log;
   EXPECT_EQ(number_after(log, "stopped in [0-9]+ ms: "), written.packets) << "every packet received";
 
   // After the replay the sensor is lost: the last pose goes out again every 100 ms, flagged held.
@@ -77,9 +85,10 @@ TEST(SaloamdUdp, ReplayThroughTheDaemonToTheListener) {
     EXPECT_EQ(number_after(summary, std::string(" ") + field), 0U) << field << "\n" << summary;
   }
   EXPECT_TRUE(listen.err().empty()) << listen.err();
+  // The TUM file takes each stamp once: the held poses repeat the last one.
   EXPECT_EQ(std::count(std::istreambuf_iterator<char>(*std::make_unique<std::ifstream>(folder / "poses.tum")),
                        std::istreambuf_iterator<char>(), '\n'),
-            static_cast<long>(published + held));
+            static_cast<long>(published));
 }
 
 }  // namespace
