@@ -190,11 +190,13 @@ void Daemon::tick(std::int64_t now_ns) {
   drain_.drain(realtime_ns());
   bool changed = false;
   // A lossless replay waits for the pipeline, so a pause in packets says nothing about the
-  // "sensor": it is present until the capture ends.
-  const std::uint64_t seen = mode_.lossless && !receiver_control_.finished()
+  // "sensor": it is present while the receiver runs, and stays so once the capture has ended
+  // (the scans still queued are published as they are, not flagged sensor-lost between held poses).
+  const bool replay_over = mode_.lossless && receiver_control_.finished();
+  const std::uint64_t seen = mode_.lossless
                                  ? counters_.received.load(std::memory_order_relaxed) + receiver_control_.heartbeat()
                                  : counters_.received.load(std::memory_order_relaxed);
-  switch (presence_.observe(now_ns, seen)) {
+  switch (replay_over ? status::PresenceChange::kNone : presence_.observe(now_ns, seen)) {
     case status::PresenceChange::kLost:
       spdlog::warn("sensor lost: no packet for {} ms ({})", config_.status.sensor_timeout_ms, source_->describe());
       changed = true;
@@ -206,8 +208,21 @@ void Daemon::tick(std::int64_t now_ns) {
     case status::PresenceChange::kNone: break;
   }
   publisher_stage_->set_sensor_lost(presence_.ever_seen() && !presence_.present());
-  const auto stage_probes = probes();
-  const auto& stalls = monitor_.check(now_ns, stage_probes);
+  // While stopping, the loops end one by one: that is neither a stall nor a recovery.
+  if (!stopped_) check_progress(now_ns);
+  if (!notifier_.is_ready() && decoder_stage_->first_scan_decoded()) {
+    notifier_.ready("first scan decoded");
+    spdlog::info("ready: sockets bound and the first scan decoded ({} s after start)",
+                 fmt::format("{:.2f}", static_cast<double>(now_ns - start_ns_) * 1e-9));
+  }
+  warn_on_counters();
+  const status::StatusSample s = sample(now_ns);
+  changed = changed || (reports_ > 0 && tracker_.changed(s));
+  if (now_ns >= next_status_ns_ || changed) report_status(now_ns, now_ns >= next_status_ns_, changed);
+}
+
+void Daemon::check_progress(std::int64_t now_ns) {
+  const auto& stalls = monitor_.check(now_ns, probes());
   std::string stalled;
   for (const auto& stall : stalls) stalled += (stalled.empty() ? "" : ", ") + stall.stage;
   if (stalled != stalled_) {
@@ -219,15 +234,6 @@ void Daemon::tick(std::int64_t now_ns) {
     stalled_ = stalled;
   }
   notifier_.watchdog(now_ns, monitor_.healthy());
-  if (!notifier_.is_ready() && decoder_stage_->first_scan_decoded()) {
-    notifier_.ready("first scan decoded");
-    spdlog::info("ready: sockets bound and the first scan decoded ({} s after start)",
-                 fmt::format("{:.2f}", static_cast<double>(now_ns - start_ns_) * 1e-9));
-  }
-  warn_on_counters();
-  const status::StatusSample s = sample(now_ns);
-  changed = changed || (reports_ > 0 && tracker_.changed(s));
-  if (now_ns >= next_status_ns_ || changed) report_status(now_ns, now_ns >= next_status_ns_, changed);
 }
 
 void Daemon::report_status(std::int64_t now_ns, bool periodic, bool changed) {
@@ -326,11 +332,14 @@ std::vector<supervisor::StageProbe> Daemon::probes() const {
   const auto scans = scans_.counters();
   const auto stats = pipeline_->stats();
   return {
-      {"receiver", true, receiver_control_.heartbeat(), 0, 0},
-      {"decoder", true, decoder_control_.heartbeat(), ring.pushed, ring.popped + ring.dropped_oldest},
-      {"labels", true, labels_control_.heartbeat(), scans.pushed, scans.popped + scans.dropped_oldest},
+      // A loop that has finished (the end of a replay) no longer beats, and is not stalled.
+      {"receiver", !receiver_control_.finished(), receiver_control_.heartbeat(), 0, 0},
+      {"decoder", !decoder_control_.finished(), decoder_control_.heartbeat(), ring.pushed,
+       ring.popped + ring.dropped_oldest},
+      {"labels", !labels_control_.finished(), labels_control_.heartbeat(), scans.pushed,
+       scans.popped + scans.dropped_oldest},
       {"odometry", false, 0, stats.pushed, stats.odometry_done},
-      {"publisher", true, publisher_control_.heartbeat(), stats.odometry_done,
+      {"publisher", !publisher_control_.finished(), publisher_control_.heartbeat(), stats.odometry_done,
        publisher_stage_->poses_published() + stats.results_dropped},
   };
 }

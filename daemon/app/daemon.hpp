@@ -68,6 +68,8 @@ class Daemon {
   void warn_on_counters();
   void shutdown(const std::string& reason);
   void save_map(const char* why);
+  /// Stalls (logged on change) and the watchdog ping.
+  void check_progress(std::int64_t now_ns);
   void log_run_latency() const;
   status::StatusSample sample(std::int64_t now_ns) const;
   std::vector<supervisor::StageProbe> probes() const;

@@ -25,10 +25,13 @@ void SystemdNotifier::ready(const std::string& status) {
 
 void SystemdNotifier::status(const std::string& status) { send("STATUS=" + status); }
 
-void SystemdNotifier::stopping(const std::string& status) { send("STOPPING=1\nSTATUS=" + status); }
+void SystemdNotifier::stopping(const std::string& status) {
+  stopping_ = true;
+  send("STOPPING=1\nSTATUS=" + status);
+}
 
 bool SystemdNotifier::watchdog(std::int64_t monotonic_now_ns, bool healthy) {
-  if (watchdog_ns_ == 0 || !healthy) return false;
+  if (watchdog_ns_ == 0 || !healthy || stopping_) return false;  // no ping after STOPPING=1
   if (pinged_ && monotonic_now_ns - last_ping_ns_ < watchdog_ns_ / 2) return false;
   send("WATCHDOG=1");
   pinged_ = true;

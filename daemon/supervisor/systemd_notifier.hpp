@@ -19,7 +19,8 @@ class SystemdNotifier {
   void ready(const std::string& status);
   void status(const std::string& status);
   void stopping(const std::string& status);
-  /// Pings if the watchdog is on, `healthy`, and half the interval passed since the last ping.
+  /// Pings if the watchdog is on, `healthy`, not stopping, and half the interval passed since the
+  /// last ping.
   /// Returns true if it pinged.
   bool watchdog(std::int64_t monotonic_now_ns, bool healthy);
 
@@ -30,6 +31,7 @@ class SystemdNotifier {
   void send(const std::string& message);
   bool enabled_ = false;
   bool ready_ = false;
+  bool stopping_ = false;
   std::int64_t watchdog_ns_ = 0;
   std::int64_t last_ping_ns_ = 0;
   bool pinged_ = false;

@@ -1,6 +1,6 @@
 // saloamd on a real Linux CAN stack: tests/vm/vm-run.sh boots Debian's kernel under QEMU, and
-// daemon_vm_guest.sh replays a short simulated drive (saloam-sim, 1.3 s of its default urban
-// drive) through saloamd twice, CAN to vcan0 (classic) and
+// daemon_vm_guest.sh replays a short simulated drive (saloam-sim, 0.8 s of its default urban
+// drive, odometry only: mapping off) through saloamd twice, CAN to vcan0 (classic) and
 // vcan1 (FD), UDP to saloam-listen (CRC, sequence, TUM) and udp_tap (JSON lines) while candump -L
 // records. On the host: the frames are decoded by saloam-listen --candump and by canmatrix
 // through the DBC (tests/can/check_can_log.py) and compared with the poses saloamd sent over UDP.
@@ -26,7 +26,8 @@
 namespace saloam::test {
 namespace {
 
-constexpr double kDriveSeconds = 1.3;  // 12 whole scans
+// 7 whole scans: the guest is emulated (TCG, one CPU), where one scan of odometry takes seconds.
+constexpr double kDriveSeconds = 0.8;
 
 // The number after the last match of `pattern` (the final status line wins).
 std::uint64_t number_after(const std::string& text, const std::string& pattern) {
@@ -110,7 +111,10 @@ class SaloamdVm : public ::testing::Test {
     for (const std::string run : {"classic", "fd"}) {
       std::ofstream(inputs / (run + ".yaml"))
           << "can:\n  interface: " << (run == "classic" ? "vcan0" : "vcan1") << "\n  format: " << run
-          << "\nudp:\n  pose_port: 5600\n  status_port: 5601\n  json_port: 5602\nstatus:\n  log_every_reports: 1\n";
+          << "\nudp:\n  pose_port: 5600\n  status_port: 5601\n  json_port: 5602\nstatus:\n  log_every_reports: 1\n"
+          // The CAN and UDP outputs are under test, not the method: mapping off keeps the emulated
+          // guest within its timeout, and a scan taking seconds there is no stall.
+          << "mapping:\n  enabled: false\nsupervisor:\n  stall_timeout_ms: 20000\n";
     }
     const std::string command =
         (source / "tests/vm/vm-run.sh").string() + " --work " + (build / "tests/vm").string() + " --script " +
