@@ -52,7 +52,7 @@ grep -q '^listening:' "$out/listen.txt" || { echo "demo: saloam-listen did not s
 echo "demo: saloamd --pcap $out/drive.pcap --rate $rate --labels $out/drive.labels (log: $out/saloamd.log)"
 # The status lines as they come (the full log is kept).
 "$bin/saloamd" --config "$out/saloamd.yaml" --pcap "$out/drive.pcap" --rate "$rate" --labels "$out/drive.labels" \
-  2>&1 | tee "$out/saloamd.log" | grep --line-buffered -E 'status:|ready|stopping|stopped|warn|error|critical' |
+  2>&1 | tee "$out/saloamd.log" | grep --line-buffered -E ' (warning|error|critical) |status:|ready:|stopping:|stopped in' |
   sed -u -E 's/^[0-9-]+ ([0-9:.]+) /\1 /'
 daemon_status=${PIPESTATUS[0]}
 sleep 0.3  # the last datagrams
