@@ -368,6 +368,12 @@ void Daemon::log_run_latency() const {
                         s.quantile_us(0.5) * 1e-3, s.quantile_us(0.99) * 1e-3, s.quantile_us(1.0) * 1e-3);
   }
   if (!text.empty()) spdlog::info("latency over the run (last packet of a scan -> sent): {}", text);
+  status::LatencySnapshot odometry;
+  latency.odometry.snapshot(odometry);
+  if (odometry.total() != 0) {
+    spdlog::info("odometry thread per scan (wall time, core/pipeline's timings): p50 {:.2f} ms p99 {:.2f} ms max {:.2f} ms",
+                 odometry.quantile_us(0.5) * 1e-3, odometry.quantile_us(0.99) * 1e-3, odometry.quantile_us(1.0) * 1e-3);
+  }
 }
 
 void Daemon::shutdown(const std::string& reason) {

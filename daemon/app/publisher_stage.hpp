@@ -22,6 +22,9 @@ struct PublisherLatency {
   status::LatencyHistogram udp;   ///< last packet -> pose datagram sent
   status::LatencyHistogram can;   ///< last packet -> last CAN frame of the pose sent
   status::LatencyHistogram both;  ///< last packet -> the pose is out on every enabled output
+  /// The odometry thread's time on the scan (core/pipeline's timings: filter, features,
+  /// frame-to-frame, visibility image): recorded for every scan, also in lossless replays.
+  status::LatencyHistogram odometry;
 };
 
 /// While the sensor is lost, the last pose goes out again every `held_period_ns`, flagged
