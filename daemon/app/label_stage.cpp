@@ -34,10 +34,7 @@ void LabelStage::run(std::stop_token stop) {
     control_->beat(stop, *events_);
     const bool upstream_done = upstream_->finished();
     if (!scans_.try_pop(input.scan)) {
-      if (upstream_done) {
-        pipeline_->finish();  // the pipeline drains and its results end
-        break;
-      }
+      if (upstream_done) break;
       own_bell_->wait(std::chrono::milliseconds(20), [this] { return !scans_.empty_approx(); });
       continue;
     }
@@ -59,6 +56,9 @@ void LabelStage::run(std::stop_token stop) {
       events_->push(logging::EventCode::kPipelineFull, static_cast<std::int64_t>(refused));
     }
   }
+  // The only producer ends (the end of a replay, or stop): the pipeline drains and its results
+  // end, so that the publisher's final pop() returns however this loop ended.
+  pipeline_->finish();
   control_->set_finished();
 }
 

@@ -68,9 +68,10 @@ TEST(SaloamdUdp, ReplayThroughTheDaemonToTheListener) {
   EXPECT_LE(scans, 21U) << log;
   // Real time: scans that arrive while odometry is busy (the first ones warm up) are dropped at
   // the pipeline's input and counted; every other scan is published.
-  const std::string final_status = log.substr(log.rfind("status: "));
-  const std::uint64_t odometry_drops =
-      final_status.find("odometry ") == std::string::npos ? 0 : number_after(final_status, "odometry ");
+  const std::size_t last_status = log.rfind("status: ");
+  const std::string final_status = log.substr(last_status, log.find('\n', last_status) - last_status);
+  const std::string drops = final_status.substr(final_status.find("drops: "));
+  const std::uint64_t odometry_drops = drops.find("odometry ") == std::string::npos ? 0 : number_after(drops, "odometry ");
   EXPECT_EQ(published + odometry_drops, scans) << log;
   EXPECT_GE(published, scans / 2) << log;
   EXPECT_EQ(number_after(log, "stopped in [0-9]+ ms: "), written.packets) << "every packet received";
