@@ -1,6 +1,7 @@
 // End to end on loopback: saloam-replay sends a capture as the sensor would -> saloamd (live
 // UDP source) -> saloam-listen checks every pose and status datagram (CRC, sequence). Then
-// SIGTERM: saloamd stops within a second and reports as many poses as were received.
+// SIGTERM: saloamd stops within a second, reports as many poses as were received, and saves
+// mapping's map (map.save_on_shutdown) as a PCD that core/map reads back.
 
 #include <gtest/gtest.h>
 
@@ -8,6 +9,7 @@
 #include <regex>
 #include <thread>
 
+#include "core/map/map_export.hpp"
 #include "tests/daemon/daemon_test_setup.hpp"
 
 namespace saloam::test {
@@ -26,7 +28,10 @@ TEST(SaloamdUdp, ReplayThroughTheDaemonToTheListener) {
   const auto capture = folder / "capture.pcap";
   const SyntheticCapture written = write_synthetic_capture(capture, nominal_calibration(), 20.5);
   const DaemonPorts ports;
-  const auto config = write_test_config(folder, ports);
+  const auto map_file = folder / "map.pcd";
+  std::filesystem::remove(map_file);
+  const auto config = write_test_config(folder, ports,
+                                        "map:\n  path: \"" + map_file.string() + "\"\n  save_on_shutdown: true\n");
 
   Process listen(bin_file("saloam-listen"),
                  {"--udp", std::to_string(ports.pose), "--status-port", std::to_string(ports.status), "--bind",
@@ -75,6 +80,11 @@ TEST(SaloamdUdp, ReplayThroughTheDaemonToTheListener) {
   EXPECT_EQ(published + odometry_drops, scans) << log;
   EXPECT_GE(published, scans / 2) << log;
   EXPECT_EQ(number_after(log, "stopped in [0-9]+ ms: "), written.packets) << "every packet received";
+  EXPECT_NE(log.find("shutdown: map saved to " + map_file.string()), std::string::npos) << log;
+  EXPECT_GT(map::read_map(map_file).size(), 0U);
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << "temporary file left: " << entry.path();
+  }
 
   // After the replay the sensor is lost: the last pose goes out again every 100 ms, flagged held.
   const std::uint64_t held = number_after(log, "poses published \\(and ");
