@@ -19,7 +19,30 @@ bool is_vehicle_like(std::uint16_t id) {
   }
 }
 
+// Index of the ground kind a truth id counts for, or -1.
+int truth_ground_kind(std::uint16_t id) {
+  switch (id) {
+    case kRoad: case kParking: case kLaneMarking: return 0;
+    case kSidewalk: return 1;
+    case kTerrain: return 2;
+    default: return -1;
+  }
+}
+
+int predicted_ground_kind(std::uint16_t id) {
+  return id == kRoad ? 0 : id == kSidewalk ? 1 : id == kTerrain ? 2 : -1;
+}
+
 }  // namespace
+
+std::string_view to_string(GroundKind k) {
+  switch (k) {
+    case GroundKind::kRoad: return "road";
+    case GroundKind::kSidewalk: return "sidewalk";
+    case GroundKind::kTerrain: return "terrain";
+  }
+  return "invalid";
+}
 
 double GroundScore::precision_pct() const { return ratio_pct(true_positive, predicted); }
 double GroundScore::recall_pct() const { return ratio_pct(true_positive, truth); }
@@ -87,6 +110,11 @@ LabelScore score_labels(std::span<const LabelWord> truth, std::span<const LabelW
       if (in_t && in_p) ++score.classes[c].intersection;
       if (in_t || in_p) ++score.classes[c].union_count;
     }
+    const int kt = truth_ground_kind(t);
+    const int kp = predicted_ground_kind(p);
+    if (kt >= 0) ++score.ground_kinds[static_cast<std::size_t>(kt)].union_count;
+    if (kp >= 0 && kp != kt) ++score.ground_kinds[static_cast<std::size_t>(kp)].union_count;
+    if (kt >= 0 && kt == kp) ++score.ground_kinds[static_cast<std::size_t>(kt)].intersection;
   }
   return score;
 }

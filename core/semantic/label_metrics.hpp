@@ -39,9 +39,16 @@ struct ClassOverlap {
   double iou_pct() const;
 };
 
+/// The ground kinds the rule-based labeller tells apart, scored apart from the mean IoU:
+/// road (truth road, parking, lane-marking against predicted road), sidewalk, terrain.
+enum class GroundKind : std::uint8_t { kRoad, kSidewalk, kTerrain };
+inline constexpr std::size_t kGroundKindCount = 3;
+std::string_view to_string(GroundKind k);
+
 struct LabelScore {
   GroundScore ground;
   std::array<ClassOverlap, kScoredClassCount> classes{};
+  std::array<ClassOverlap, kGroundKindCount> ground_kinds{};
   /// Mean IoU over the classes present in truth or prediction.
   double mean_iou_pct() const;
 };

@@ -29,11 +29,11 @@ std::string frame_path(const char* folder, int frame, const char* extension) {
 // Figures recorded in BENCHMARK.md (## Labeller) for frames 0 and 1; the gate allows a small
 // margin below them (floating point across compilers, not a licence to regress).
 struct Recorded {
-  double ground_f1, precision, recall, building, vegetation, vehicle, pole_like, mean_iou;
+  double ground_f1, precision, recall, building, vegetation, vehicle, pole_like, mean_iou, road, sidewalk, terrain;
 };
 constexpr Recorded kRecorded[2] = {
-    {99.28, 99.04, 99.53, 59.1, 51.2, 70.4, 29.7, 52.6},
-    {99.15, 98.81, 99.50, 59.0, 50.7, 68.4, 38.0, 54.0},
+    {99.28, 99.04, 99.53, 59.1, 51.2, 70.4, 29.7, 52.6, 75.3, 52.6, 31.4},
+    {99.15, 98.81, 99.50, 59.0, 50.7, 68.4, 38.0, 54.0, 56.2, 8.8, 28.0},
 };
 constexpr double kGroundMargin = 0.05;  // percentage points
 constexpr double kIouMargin = 0.5;
@@ -60,6 +60,10 @@ TEST_P(LabellerKitti, FiguresDoNotFallBelowTheRecord) {
   EXPECT_GE(iou(ScoredClass::kVehicle), r.vehicle - kIouMargin);
   EXPECT_GE(iou(ScoredClass::kPoleLike), r.pole_like - kIouMargin);
   EXPECT_GE(s.mean_iou_pct(), r.mean_iou - kIouMargin);
+  const auto kind = [&](semantic::GroundKind k) { return s.ground_kinds[static_cast<std::size_t>(k)].iou_pct(); };
+  EXPECT_GE(kind(semantic::GroundKind::kRoad), r.road - kIouMargin);
+  EXPECT_GE(kind(semantic::GroundKind::kSidewalk), r.sidewalk - kIouMargin);
+  EXPECT_GE(kind(semantic::GroundKind::kTerrain), r.terrain - kIouMargin);
   // Patchwork++ with its default KITTI parameters scores 98.85 and 98.73 on these frames.
   EXPECT_GT(s.ground.f1_pct(), frame == 0 ? 98.85 : 98.73);
 }

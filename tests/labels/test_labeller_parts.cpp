@@ -337,5 +337,19 @@ TEST(LabelMetrics, PatchworkProtocolAndIoU) {
   EXPECT_THROW(score_labels(truth, std::vector<LabelWord>(3)), std::invalid_argument);
 }
 
+TEST(LabelMetrics, GroundKinds) {
+  using namespace semantic;
+  // truth:     parking road     sidewalk sidewalk terrain  unl
+  // predicted: road    sidewalk sidewalk road     sidewalk road
+  const std::vector<LabelWord> truth{kParking, kRoad, kSidewalk, kSidewalk, kTerrain, kUnlabeled};
+  const std::vector<LabelWord> pred{kRoad, kSidewalk, kSidewalk, kRoad, kSidewalk, kRoad};
+  const LabelScore s = score_labels(truth, pred);
+  const auto iou = [&](GroundKind k) { return s.ground_kinds[static_cast<std::size_t>(k)].iou_pct(); };
+  EXPECT_NEAR(iou(GroundKind::kRoad), 100.0 / 3.0, 1e-9);     // parking is road; {0} of {0, 1, 3}
+  EXPECT_NEAR(iou(GroundKind::kSidewalk), 100.0 / 4.0, 1e-9); // {2} of {1, 2, 3, 4}
+  EXPECT_NEAR(iou(GroundKind::kTerrain), 0.0, 1e-9);
+  EXPECT_NEAR(s.ground.f1_pct(), 100.0, 1e-9);  // all ground either way: the kinds do not enter it
+}
+
 }  // namespace
 }  // namespace saloam

@@ -27,8 +27,14 @@ void LabelSummary::add(const std::string& name, std::span<const semantic::LabelW
     return;
   }
   const semantic::LabelScore s = semantic::score_labels(truth, labels);
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    ++confusion_counts_[semantic::semantic_id(truth[i])][semantic::semantic_id(labels[i])];
+  if (confusion_) {
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      ++confusion_counts_[semantic::semantic_id(truth[i])][semantic::semantic_id(labels[i])];
+    }
+  }
+  for (std::size_t k = 0; k < semantic::kGroundKindCount; ++k) {
+    ground_kinds_[k].intersection += s.ground_kinds[k].intersection;
+    ground_kinds_[k].union_count += s.ground_kinds[k].union_count;
   }
   if (per_scan_) fmt::print("{}: {}, {:.2f} ms\n", name, format_score(s), labeller_ms);
   precision_ += s.ground.precision_pct();
@@ -45,21 +51,6 @@ void LabelSummary::add(const std::string& name, std::span<const semantic::LabelW
     ++miou_scans_;
   }
   ++scored_;
-}
-
-double LabelSummary::pooled_iou(std::initializer_list<std::uint16_t> truth_ids, std::uint16_t predicted_id) const {
-  std::size_t intersection = 0, truth = 0, predicted = 0;
-  for (const auto& [t, row] : confusion_counts_) {
-    if (t == semantic::kUnlabeled || t == semantic::kOutlier) continue;
-    const bool in_truth = std::find(truth_ids.begin(), truth_ids.end(), t) != truth_ids.end();
-    for (const auto& [p, count] : row) {
-      if (in_truth) truth += count;
-      if (p == predicted_id) predicted += count;
-      if (in_truth && p == predicted_id) intersection += count;
-    }
-  }
-  const std::size_t union_count = truth + predicted - intersection;
-  return union_count == 0 ? std::nan("") : 100.0 * static_cast<double>(intersection) / static_cast<double>(union_count);
 }
 
 void LabelSummary::print() const {
@@ -81,11 +72,11 @@ void LabelSummary::print() const {
                iou_scans_[c] ? iou_[c] / iou_scans_[c] : std::nan(""));
   }
   fmt::print(" | mIoU {:.1f}\n", miou_scans_ ? miou_ / miou_scans_ : std::nan(""));
-  // The ground kinds the rules tell apart; parking and lane-marking are road to them.
-  using namespace semantic;
-  fmt::print("ground kinds, IoU over all scored points: road (+parking, lane-marking) {:.1f} sidewalk {:.1f} terrain {:.1f}\n",
-             pooled_iou({kRoad, kParking, kLaneMarking}, kRoad), pooled_iou({kSidewalk}, kSidewalk),
-             pooled_iou({kTerrain}, kTerrain));
+  fmt::print("ground kinds, IoU over all scored points:");
+  for (std::size_t k = 0; k < semantic::kGroundKindCount; ++k) {
+    fmt::print(" {} {:.1f}", semantic::to_string(static_cast<semantic::GroundKind>(k)), ground_kinds_[k].iou_pct());
+  }
+  fmt::print(" (road: truth road + parking + lane-marking)\n");
   if (!confusion_) return;
   fmt::print("confusion: truth class (points): predicted classes with at least 1 % of them\n");
   for (const auto& [truth, row] : confusion_counts_) {

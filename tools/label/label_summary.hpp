@@ -5,7 +5,6 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <initializer_list>
 #include <map>
 #include <span>
 #include <string>
@@ -25,12 +24,10 @@ class LabelSummary {
   std::size_t scans() const { return times_ms_.size(); }
 
  private:
-  /// IoU of predicted_id against the union of truth_ids, over every point scored so far.
-  double pooled_iou(std::initializer_list<std::uint16_t> truth_ids, std::uint16_t predicted_id) const;
-
   bool per_scan_;
   bool confusion_;
-  std::map<std::uint16_t, std::map<std::uint16_t, std::size_t>> confusion_counts_;  ///< truth -> predicted, every scored point
+  std::map<std::uint16_t, std::map<std::uint16_t, std::size_t>> confusion_counts_;  ///< truth -> predicted (--confusion)
+  std::array<semantic::ClassOverlap, semantic::kGroundKindCount> ground_kinds_{};  ///< pooled over scans
   std::map<std::uint16_t, std::size_t> counts_;
   std::size_t points_ = 0;
   std::vector<double> times_ms_;
