@@ -41,6 +41,7 @@ struct ClassifierConfig {
   float building_min_extent_m = 3.0F;    ///< horizontal length of a wall ...
   float building_min_top_m = 2.5F;       ///< ... or its height
   float building_max_normal_z = 0.4F;    ///< |normal.z| of a vertical surface
+  float corner_min_span_m = 2.5F;        ///< or this tall (height_max - height_min) and more smooth than rough
   float fence_max_top_m = 2.0F;
   float fence_max_width_m = 0.6F;
   float fence_max_smooth_fraction = 0.3F;  ///< a fence (mesh, slats) is not a smooth panel
