@@ -24,7 +24,7 @@ std::uint16_t classify_segment(const SegmentFeatures& f, const ClassifierConfig&
   const bool grounded = f.height_min_m < c.vehicle_max_foot_m;
   const bool not_foliage = f.rough_fraction < c.vehicle_max_rough_fraction;
   if (grounded && not_foliage && f.length_m > c.car_min_length_m && f.length_m < c.car_max_length_m &&
-      f.width_m < c.car_max_width_m && f.height_max_m > c.car_min_top_m && f.height_max_m < c.car_max_top_m) {
+      f.width_m > c.car_min_width_m && f.width_m < c.car_max_width_m && f.height_max_m > c.car_min_top_m && f.height_max_m < c.car_max_top_m) {
     return kCar;
   }
   if (grounded && not_foliage && f.length_m > c.car_max_length_m && f.length_m < c.truck_max_length_m &&

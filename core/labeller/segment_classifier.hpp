@@ -23,6 +23,7 @@ struct ClassifierConfig {
   float car_min_length_m = 1.5F;         ///< a partly seen car is still longer than this
   float car_max_length_m = 6.0F;
   float car_max_width_m = 2.8F;
+  float car_min_width_m = 0.2F;          ///< even a car's side bulges this much; a fence is thinner
   float car_min_top_m = 0.8F;            ///< highest point above the ground
   float car_max_top_m = 2.1F;
   float truck_max_length_m = 14.0F;
