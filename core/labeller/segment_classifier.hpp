@@ -31,7 +31,7 @@ struct ClassifierConfig {
   float truck_min_top_m = 2.5F;
   float truck_max_top_m = 4.2F;
   float vehicle_max_foot_m = 0.7F;       ///< lowest point above the ground
-  float vehicle_max_rough_fraction = 0.45F;  ///< more rough points than this: foliage
+  float vehicle_max_rough_fraction = 0.3F;  ///< more rough points than this: foliage
   // Person: upright, small footprint.
   float person_max_extent_m = 1.2F;
   float person_min_top_m = 1.0F;

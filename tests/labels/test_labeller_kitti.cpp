@@ -32,7 +32,7 @@ struct Recorded {
   double ground_f1, precision, recall, building, vegetation, vehicle, pole_like, mean_iou, road, sidewalk, terrain;
 };
 constexpr Recorded kRecorded[2] = {
-    {99.28, 99.04, 99.53, 59.1, 51.2, 72.7, 29.7, 53.2, 75.3, 52.6, 31.4},
+    {99.28, 99.04, 99.53, 59.1, 51.4, 73.6, 29.7, 53.4, 75.3, 52.6, 31.4},
     {99.15, 98.81, 99.50, 59.0, 50.7, 71.0, 38.0, 54.7, 56.2, 8.8, 28.0},
 };
 constexpr double kGroundMargin = 0.05;  // percentage points
