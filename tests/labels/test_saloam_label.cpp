@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -114,6 +115,28 @@ TEST_F(SaloamLabel, DecodedPcapScans) {
   for (const auto& entry : fs::directory_iterator(dir_)) files += entry.path().extension() == ".label";
   EXPECT_GE(files, 15);  // about 18 revolutions, the first (partial) dropped
   EXPECT_TRUE(fs::exists(dir_ / "000001.label"));
+
+  // Scored against a sidecar holding its own labels, every figure is perfect: the sidecar is
+  // matched to the decoded scans by sequence, point for point.
+  const fs::path own = dir_ / "own.labels";
+  {
+    std::vector<fs::path> files_in_order;
+    for (const auto& entry : fs::directory_iterator(dir_)) {
+      if (entry.path().extension() == ".label") files_in_order.push_back(entry.path());
+    }
+    std::sort(files_in_order.begin(), files_in_order.end());
+    semantic::LabelSidecarWriter own_writer(own, {});
+    for (const fs::path& file : files_in_order) {
+      const auto labels = kitti::read_label_file(file, fs::file_size(file) / sizeof(semantic::LabelWord));
+      own_writer.write(static_cast<std::uint32_t>(std::stoul(file.stem().string())), labels);
+    }
+    own_writer.close();
+  }
+  const ToolRun scored = saloam_label("--pcap " + pcap.string() + " --model hdl32e --calib " + calib.string() + " --out " +
+                                      dir_.string() + " --sensor-height 2.0 --truth-sidecar " + own.string());
+  ASSERT_EQ(scored.exit_code, 0) << scored.output;
+  EXPECT_NE(scored.output.find("ground P 100.00 R 100.00 F1 100.00"), std::string::npos) << scored.output;
+  EXPECT_NE(scored.output.find("mIoU 100.0"), std::string::npos) << scored.output;
 
   // Scoring against a sidecar whose first record has the wrong count is refused, naming the scan.
   const fs::path sidecar = dir_ / "truth.labels";
