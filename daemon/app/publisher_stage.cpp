@@ -1,0 +1,95 @@
+#include "daemon/app/publisher_stage.hpp"
+
+#include <chrono>
+
+#include "daemon/app/clock.hpp"
+#include "daemon/app/thread_cpu.hpp"
+
+namespace saloam::app {
+namespace {
+// The pipeline offers no wake-up for its results: poll. 0.5 ms bounds the added latency.
+constexpr std::chrono::microseconds kPollInterval{500};
+}  // namespace
+
+PublisherStage::PublisherStage(pipeline::Pipeline& pipeline, const StageControl& upstream, const LabelStage& labels,
+                               can::CanPublisher* can, udp_pose::UdpPublisher* udp, logging::EventQueue& events,
+                               StageControl& control, bool measure_latency, HeldPoseConfig held)
+    : pipeline_(&pipeline),
+      upstream_(&upstream),
+      labels_(&labels),
+      can_(can),
+      udp_(udp),
+      events_(&events),
+      control_(&control),
+      measure_latency_(measure_latency),
+      held_config_(held) {}
+
+void PublisherStage::start() {
+  thread_.start([this](std::stop_token stop) { run(stop); });
+}
+
+void PublisherStage::send(const PoseEstimate& pose) {
+  if (udp_ != nullptr) udp_->publish(pose, realtime_ns());
+  if (can_ != nullptr) can_->publish(pose, monotonic_ns());
+  last_send_ns_ = monotonic_ns();
+}
+
+void PublisherStage::publish_held(std::int64_t now_ns) {
+  if (!have_pose_ || held_config_.held_period_ns <= 0 || now_ns - last_send_ns_ < held_config_.held_period_ns) return;
+  PoseEstimate held = last_pose_;
+  held.status = (held.status & ~std::uint32_t{kPoseValid}) | kPoseHeld | kPoseSensorLost;
+  held.v_world_mps.setZero();
+  held.w_lidar_radps.setZero();
+  send(held);
+  held_.store(held_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+}
+
+void PublisherStage::publish(pipeline::ScanResult& result) {
+  PoseEstimate& pose = result.pose;
+  pose.label_source = labels_->label_source_of(pose.scan_sequence);
+  const std::int64_t origin_ns = pose.host_stamp_ns;
+  auto record = [&](status::LatencyHistogram& histogram) {
+    if (measure_latency_) histogram.record_ns(realtime_ns() - origin_ns);
+  };
+  if (udp_ != nullptr) {
+    udp_->publish(pose, realtime_ns());
+    record(latency_.udp);
+  }
+  if (can_ != nullptr) {
+    can_->publish(pose, monotonic_ns());
+    record(latency_.can);
+  }
+  record(latency_.both);
+  last_send_ns_ = monotonic_ns();
+  last_pose_ = pose;
+  have_pose_ = true;
+  last_status_.store(pose.status, std::memory_order_relaxed);
+  last_axes_.store(pose.degenerate_axes, std::memory_order_relaxed);
+  poses_.store(poses_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+}
+
+void PublisherStage::run(std::stop_token stop) {
+  name_this_thread("saloam-publish");
+  pipeline::ScanResult result;
+  while (!stop.stop_requested()) {
+    control_->beat(stop, *events_);
+    if (pipeline_->try_pop(result)) {
+      publish(result);
+      continue;
+    }
+    if (upstream_->finished()) {
+      // The pipeline was told to finish: take the rest (bounded by the scans still inside it).
+      while (!stop.stop_requested() && pipeline_->pop(result)) {
+        control_->beat(stop, *events_);
+        publish(result);
+      }
+      break;
+    }
+    if (can_ != nullptr) can_->poll(monotonic_ns());  // re-open a missing interface, read error frames
+    if (sensor_lost_.load(std::memory_order_relaxed)) publish_held(monotonic_ns());
+    std::this_thread::sleep_for(kPollInterval);
+  }
+  control_->set_finished();
+}
+
+}  // namespace saloam::app
