@@ -1,0 +1,126 @@
+#pragma once
+// The rule-based labeller: SemanticKITTI ids for every point of a scan, in real time, without
+// a neural network. Range image -> ground (concentric-zone planes) -> outliers -> segments of
+// the rest (range-image clustering) -> each segment named by its shape and texture.
+
+#include <cstdint>
+#include <vector>
+
+#include "core/ground/ground_segmenter.hpp"
+#include "core/labeller/ground_classes.hpp"
+#include "core/labeller/range_clustering.hpp"
+#include "core/labeller/point_roughness.hpp"
+#include "core/labeller/pole_detector.hpp"
+#include "core/labeller/segment_classifier.hpp"
+#include "core/labeller/segment_features.hpp"
+#include "core/labeller/texture_vote.hpp"
+#include "core/range_image/range_image.hpp"
+#include "core/scan/scan.hpp"
+#include "core/semantic/semantic_class.hpp"
+
+namespace saloam::labeller {
+
+struct OutlierConfig {
+  float below_ground_m = 1.0F;           ///< this far below the local ground: a reflection (multipath)
+  float below_ground_per_m = 0.02F;      ///< ... plus this per metre of range (the ground is less sure far away)
+  float isolation_radius_m = 0.5F;       ///< no other return this close in the window: isolated
+  float isolation_radius_per_m = 0.02F;  ///< ... plus this per metre of range (returns spread with range)
+  int window_rows = 1;                   ///< window: rows either side
+  int window_columns = 2;                ///< window: columns either side
+};
+
+/// Ground returns at the foot of a wall or a car body: the returns of the next `rings` rings
+/// above stand on the same spot, higher (a vertical surface rising from it); they are not ground.
+struct FootConfig {
+  bool enabled = true;
+  float max_offset_m = 0.05F;   ///< horizontal range of the returns above within this of the foot
+  int rings = 1;                ///< how many rings above must stand on it
+};
+
+/// Texture thresholds grow with range: the chord spans more surface and the noise grows.
+struct TextureConfig {
+  float smooth_max_m = 0.012F;           ///< ring roughness below this (+ per metre): smooth surface
+  float smooth_max_per_m = 0.0005F;
+  float rough_min_m = 0.02F;             ///< ring roughness above this (+ per metre): foliage-like
+  float rough_min_per_m = 0.0015F;
+};
+
+/// Segments where smooth and rough surfaces meet (a hedge against a wall) are labelled point by
+/// point: structure where smooth returns dominate the window around the point, vegetation where
+/// rough ones do.
+struct MixedSegmentConfig {
+  int min_points = 50;          ///< smaller segments keep one class
+  float min_fraction = 0.15F;   ///< both smooth and rough fractions at least this
+  int half_rows = 4;            ///< vote window: rows either side
+  int half_columns = 8;         ///< vote window: columns either side
+};
+
+struct LabellerConfig {
+  range_image::RangeImageConfig range_image;
+  ground::GroundConfig ground;
+  FootConfig feet;
+  OutlierConfig outliers;
+  RoughnessConfig roughness;
+  TextureConfig texture;
+  ClusteringConfig clustering;
+  ClassifierConfig classifier;
+  MixedSegmentConfig mixed;
+  PoleConfig poles;
+  GroundClassConfig ground_classes;
+};
+
+/// Time per stage of the last label() call, milliseconds (steady clock).
+struct LabellerTimings {
+  double range_image_ms = 0.0;
+  double ground_ms = 0.0;
+  double segments_ms = 0.0;   ///< outliers, roughness and clustering
+  double classify_ms = 0.0;   ///< features, rules, label words
+  double total_ms() const { return range_image_ms + ground_ms + segments_ms + classify_ms; }
+};
+
+class RuleBasedLabeller {
+ public:
+  explicit RuleBasedLabeller(const LabellerConfig& config = {});
+  const LabellerConfig& config() const { return config_; }
+
+  /// One label word per point of `scan` (semantic id; instance id = segment for movable
+  /// classes). Reuses its storage: no allocation once buffers have grown to the scan size.
+  void label(const Scan& scan, std::vector<semantic::LabelWord>& out);
+
+  const LabellerTimings& timings() const { return timings_; }
+  // The intermediate results of the last call, for tools and tests.
+  const range_image::RangeImage& image() const { return image_; }
+  const ground::GroundResult& ground() const { return ground_result_; }
+  const Clusters& clusters() const { return clusters_; }
+  const std::vector<SegmentFeatures>& segment_features() const { return features_; }
+
+ private:
+  void mark_outliers();
+  void release_feet();
+
+  LabellerConfig config_;
+  ground::GroundSegmenter ground_;
+  RangeClustering clustering_;
+  SegmentFeatureExtractor extractor_;
+  range_image::RangeImage image_;
+  ground::GroundResult ground_result_;
+  Clusters clusters_;
+  std::vector<SegmentFeatures> features_;
+  std::vector<std::uint8_t> outlier_;
+  std::vector<std::uint32_t> feet_;
+  std::vector<std::uint8_t> mask_;
+  std::vector<std::uint8_t> group_;
+  std::vector<float> roughness_;
+  std::vector<std::uint8_t> texture_;
+  std::vector<std::uint16_t> segment_class_;
+  std::vector<std::uint8_t> segment_mixed_;
+  TextureVote vote_;
+  PoleDetector poles_;
+  PoleStacks pole_stacks_;
+  GroundClassifier ground_classifier_;
+  std::vector<std::uint8_t> ground_rough_;
+  std::vector<std::uint16_t> ground_class_;
+  LabellerTimings timings_;
+};
+
+}  // namespace saloam::labeller
