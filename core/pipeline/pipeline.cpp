@@ -39,8 +39,9 @@ Correction correction_of(const mapping::MappingOutput& out) {
 
 }  // namespace
 
-Pipeline::Pipeline(PipelineConfig config)
+Pipeline::Pipeline(PipelineConfig config, std::unique_ptr<semantic::LabelSource> labels)
     : config_(checked(config)),
+      labels_(std::move(labels)),
       odometry_(config.odometry),
       mapping_(config.mapping),
       composer_(config.pose),
@@ -94,6 +95,7 @@ PipelineStats Pipeline::stats() const {
   s.pushed = pushed_.load(std::memory_order_relaxed);
   s.input_dropped = input_dropped_.load(std::memory_order_relaxed);
   s.odometry_done = odometry_done_.load(std::memory_order_relaxed);
+  s.label_failures = label_failures_.load(std::memory_order_relaxed);
   const ring::RingCounters to_mapping = to_mapping_.counters();
   s.mapping_dropped = to_mapping.dropped_oldest + to_mapping.dropped_newest;
   s.mapped = mapped_.load(std::memory_order_relaxed);
@@ -101,13 +103,37 @@ PipelineStats Pipeline::stats() const {
   return s;
 }
 
+// Labels of a scan pushed without any, from the label source. A scan it cannot label goes on
+// unlabelled (the geometric gates of filter 1 still apply) rather than stopping the pipeline.
+void Pipeline::label(ScanInput& input, ScanResult& result) {
+  result.labels_ms = 0.0;
+  result.label_failed = false;
+  if (input.label_kind != preprocess::LabelKind::kNone || !labels_) return;
+  const auto start = Clock::now();
+  try {
+    labels_->label(input.scan, scan_labels_);
+    input.labels.swap(scan_labels_.words);
+    input.label_kind = scan_labels_.carries_motion ? preprocess::LabelKind::kWithMotion
+                                                   : preprocess::LabelKind::kWithoutMotion;
+  } catch (const std::exception&) {
+    input.labels.clear();
+    result.label_failed = true;
+    label_failures_.fetch_add(1, std::memory_order_relaxed);
+  }
+  result.labels_ms = elapsed_ms(start);
+}
+
 // The first half of the method on one scan: labels -> filter 1 -> features -> odometry, and what
 // the scan saw, for the second dynamic filter.
-void Pipeline::odometry_step(const ScanInput& input, std::uint64_t index, mapping::MappingInput& to_mapping) {
+void Pipeline::odometry_step(ScanInput& input, std::uint64_t index, mapping::MappingInput& to_mapping,
+                             ScanResult& result) {
+  label(input, result);
   const bool labelled = input.label_kind != preprocess::LabelKind::kNone;
+  result.labelled = labelled;
   const std::span<const std::uint32_t> labels = labelled ? std::span<const std::uint32_t>(input.labels)
                                                          : std::span<const std::uint32_t>();
   to_mapping.index = index;
+  const auto start = Clock::now();
   odometry_.process(input.scan, labels, input.label_kind, to_mapping.odometry);
   if (config_.mapping_enabled && config_.mapping.dynamic.enabled) {
     to_mapping.visibility.build(input.scan, labels, to_mapping.odometry.T_prev_curr, config_.odometry.odometry.deskew,
@@ -115,6 +141,7 @@ void Pipeline::odometry_step(const ScanInput& input, std::uint64_t index, mappin
   } else {
     to_mapping.visibility.clear();
   }
+  result.visibility_ms = elapsed_ms(start) - to_mapping.odometry.timings.total_ms;
   to_mapping.truth_labels.assign(input.truth_labels.begin(), input.truth_labels.end());
   to_mapping.sweep_motion_known =
       !config_.odometry.odometry.deskew ||
@@ -136,13 +163,11 @@ void Pipeline::odometry_loop() {
   std::uint64_t mapping_drops_seen = 0;
   bool mapping_dropped = false;
   for (std::uint64_t index = 0; input_.pop_wait(input); ++index) {
-    const auto start = Clock::now();
-    odometry_step(input, index, to_mapping);
+    odometry_step(input, index, to_mapping, result);
     const odometry::OdometryOutput& odometry = to_mapping.odometry;
     result.index = index;
     result.odometry_status = odometry.status;
     result.odometry_timings = odometry.timings;
-    result.visibility_ms = elapsed_ms(start) - odometry.timings.total_ms;
     result.odometry_correspondences = odometry.correspondences;
     result.filter = odometry.filter;
     result.edges = static_cast<std::uint32_t>(odometry.features.edges.size());

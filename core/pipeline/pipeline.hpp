@@ -5,8 +5,10 @@
 //          -> mapping: frame-to-map, filter 2      (mapping thread, fed through a bounded queue)
 //          -> pose = newest correction * newest odometry, once per scan
 //
-// Interface for the daemon and the offline runner: push a scan with its labels, pop one result
-// per scan (the published pose and odometry's report), and optionally mapping's per-scan report.
+// Interface for the daemon and the offline runner: push a scan with its labels (or without, and
+// the pipeline's label source, e.g. the rule-based labeller, labels it on the odometry thread),
+// pop one result per scan (the published pose and odometry's report), and optionally mapping's
+// per-scan report.
 //
 // Modes:
 //  - kLockstep (replays, tests, saloam-run): nothing is dropped; the pose of scan k is published
@@ -31,6 +33,7 @@
 #include "core/pipeline/pose_composer.hpp"
 #include "core/pose/pose_estimate.hpp"
 #include "core/scan/scan.hpp"
+#include "core/semantic/label_source.hpp"
 
 namespace saloam::pipeline {
 
@@ -52,7 +55,9 @@ struct PipelineConfig {
 /// One scan for the pipeline.
 struct ScanInput {
   Scan scan;
-  std::vector<std::uint32_t> labels;  ///< one SemanticKITTI word per point, or empty (kind kNone)
+  /// One SemanticKITTI word per point; or empty (kind kNone): the pipeline's label source, if
+  /// it has one, labels the scan.
+  std::vector<std::uint32_t> labels;
   preprocess::LabelKind label_kind = preprocess::LabelKind::kNone;
   /// Ground truth per point, for evaluation only (ghost counts); may be empty.
   std::vector<std::uint32_t> truth_labels;
@@ -77,10 +82,13 @@ struct ScanInput {
 struct ScanResult {
   std::uint64_t index = 0;     ///< pipeline index: 0, 1, 2, ... in push order
   PoseEstimate pose;           ///< the published pose
+  bool labelled = false;       ///< the scan had labels (pushed, or from the label source)
+  bool label_failed = false;   ///< the label source threw: the scan went on without labels
   bool correction_valid = false;
   std::uint64_t correction_index = 0;  ///< the mapped scan whose correction the pose uses
   // Odometry's report on this scan.
   std::uint32_t odometry_status = 0;   ///< odometry::OdometryStatus bits
+  double labels_ms = 0.0;              ///< the pipeline's label source (0 if the labels were pushed)
   odometry::StageTimings odometry_timings;
   double visibility_ms = 0.0;          ///< building filter 2's range image (odometry thread)
   odometry::CorrespondenceCounts odometry_correspondences;
@@ -100,6 +108,7 @@ struct PipelineStats {
   std::uint64_t pushed = 0;           ///< scans accepted by push()
   std::uint64_t input_dropped = 0;    ///< scans refused by push(): the input queue was full (real time)
   std::uint64_t odometry_done = 0;    ///< scans through odometry
+  std::uint64_t label_failures = 0;   ///< scans the label source could not label (went on unlabelled)
   std::uint64_t mapping_dropped = 0;  ///< scans mapping never saw: its queue was full (real time)
   std::uint64_t mapped = 0;           ///< scans through mapping
   std::uint64_t results_dropped = 0;  ///< results the consumer did not pop in time (real time)
@@ -107,7 +116,8 @@ struct PipelineStats {
 
 class Pipeline {
  public:
-  explicit Pipeline(PipelineConfig config = {});
+  /// `labels` labels the scans pushed without labels (owned; called on the odometry thread).
+  explicit Pipeline(PipelineConfig config = {}, std::unique_ptr<semantic::LabelSource> labels = nullptr);
   ~Pipeline();  ///< finishes (drains) and joins the threads
   Pipeline(const Pipeline&) = delete;
   Pipeline& operator=(const Pipeline&) = delete;
@@ -143,11 +153,14 @@ class Pipeline {
   void odometry_loop();
   void mapping_loop();
   // The two halves of the method on one scan.
-  void odometry_step(const ScanInput& input, std::uint64_t index, mapping::MappingInput& to_mapping);
+  void odometry_step(ScanInput& input, std::uint64_t index, mapping::MappingInput& to_mapping, ScanResult& result);
+  void label(ScanInput& input, ScanResult& result);
   void mapping_step(const mapping::MappingInput& input, mapping::MappingOutput& out);
   void publish(ScanResult& result, Channel<ScanResult>& channel);
 
   PipelineConfig config_;
+  std::unique_ptr<semantic::LabelSource> labels_;
+  semantic::ScanLabels scan_labels_;
   odometry::LidarOdometry odometry_;
   mapping::FrameToMap mapping_;
   PoseComposer composer_;
@@ -161,6 +174,7 @@ class Pipeline {
   std::atomic<std::uint64_t> pushed_{0};
   std::atomic<std::uint64_t> input_dropped_{0};
   std::atomic<std::uint64_t> odometry_done_{0};
+  std::atomic<std::uint64_t> label_failures_{0};
   std::atomic<bool> finished_{false};
   bool joined_ = false;
   std::thread odometry_thread_;

@@ -6,7 +6,10 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
+#include <string>
+#include <string_view>
 #include <thread>
 
 #include "core/pipeline/pipeline.hpp"
@@ -227,6 +230,81 @@ TEST(Pipeline, RealTimeModeFlagsMappingLag) {
   }
   std::printf("paced real time: mapped %llu, mapping dropped %llu, lagging poses %zu\n",
               static_cast<unsigned long long>(s.mapped), static_cast<unsigned long long>(s.mapping_dropped), lagging);
+}
+
+// Labels kept by scan sequence, handed out as a labeller would; throws for `failing`.
+class RecordedLabels final : public semantic::LabelSource {
+ public:
+  RecordedLabels(const std::vector<ScanInput>& inputs, std::uint64_t failing) : inputs_(inputs), failing_(failing) {}
+  void label(const Scan& scan, semantic::ScanLabels& out) override {
+    if (scan.sequence == failing_) throw semantic::LabelSourceError("scan " + std::to_string(scan.sequence) + ": no labels");
+    out.words = inputs_[scan.sequence].labels;
+    out.carries_motion = false;
+  }
+  std::string_view name() const override { return "recorded"; }
+
+ private:
+  const std::vector<ScanInput>& inputs_;
+  std::uint64_t failing_;
+};
+
+std::vector<ScanResult> run_inputs(std::vector<ScanInput> inputs, std::unique_ptr<semantic::LabelSource> labels,
+                                   PipelineStats& stats) {
+  Pipeline pipeline(synthetic_config(), std::move(labels));
+  std::vector<ScanResult> results;
+  ScanResult result;
+  for (auto& input : inputs) {
+    pipeline.push(input);
+    while (pipeline.try_pop(result)) results.push_back(result);
+  }
+  pipeline.finish();
+  while (pipeline.pop(result)) results.push_back(result);
+  pipeline.join();
+  stats = pipeline.stats();
+  return results;
+}
+
+// Scans pushed without labels are labelled by the pipeline's label source, on the odometry
+// thread, with the same poses as when the same labels are pushed; a scan the source cannot
+// label goes on unlabelled and is counted.
+TEST(Pipeline, LabelSourceLabelsScansPushedWithoutLabels) {
+  constexpr int kScans = 12;
+  test::Scene scene = test::Scene::street(kSpeed * kScans * 0.1 + 20.0, 42);
+  scene.add_traffic(kSpeed);
+  std::vector<ScanInput> labelled(kScans);
+  for (int k = 0; k < kScans; ++k) {
+    const double t = 0.1 * k;
+    test::RenderedScan rendered =
+        test::render(scene, test::drive_pose(t, kSpeed, kYawRate), t, test::Sensor{}, static_cast<std::uint64_t>(k));
+    labelled[static_cast<std::size_t>(k)].scan = std::move(rendered.scan);
+    labelled[static_cast<std::size_t>(k)].labels = std::move(rendered.without_motion);
+    labelled[static_cast<std::size_t>(k)].label_kind = preprocess::LabelKind::kWithoutMotion;
+  }
+  std::vector<ScanInput> bare = labelled;
+  for (auto& input : bare) {
+    input.labels.clear();
+    input.label_kind = preprocess::LabelKind::kNone;
+  }
+  PipelineStats pushed_stats, source_stats, failing_stats;
+  const auto pushed = run_inputs(labelled, nullptr, pushed_stats);
+  const auto sourced = run_inputs(bare, std::make_unique<RecordedLabels>(labelled, kScans + 1), source_stats);
+  const auto failing = run_inputs(bare, std::make_unique<RecordedLabels>(labelled, 6), failing_stats);
+  ASSERT_EQ(pushed.size(), static_cast<std::size_t>(kScans));
+  ASSERT_EQ(sourced.size(), static_cast<std::size_t>(kScans));
+  ASSERT_EQ(failing.size(), static_cast<std::size_t>(kScans));
+  for (std::size_t k = 0; k < pushed.size(); ++k) {
+    EXPECT_TRUE(pushed[k].pose.T_world_lidar.matrix() == sourced[k].pose.T_world_lidar.matrix()) << "scan " << k;
+    EXPECT_TRUE(pushed[k].labelled);
+    EXPECT_EQ(pushed[k].labels_ms, 0.0);
+    EXPECT_TRUE(sourced[k].labelled);
+    EXPECT_GT(sourced[k].labels_ms, 0.0);
+    EXPECT_EQ(failing[k].label_failed, k == 6) << "scan " << k;
+    EXPECT_EQ(failing[k].labelled, k != 6) << "scan " << k;
+  }
+  EXPECT_EQ(source_stats.label_failures, 0U);
+  EXPECT_EQ(failing_stats.label_failures, 1U);
+  EXPECT_NE(failing.back().pose.status & kPoseValid, 0U);
+  EXPECT_LT((failing.back().pose.T_world_lidar.translation() - pushed.back().pose.T_world_lidar.translation()).norm(), 0.1);
 }
 
 TEST(Pipeline, RefusesAResultQueueTooSmallForLockstep) {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -108,6 +109,42 @@ TEST(SaloamRun, SemanticModeWithGroundTruthLabelsIsDeterministic) {
   std::filesystem::remove_all(b);
 }
 
+TEST(SaloamRun, SemanticModeWithRuleLabelsOnTheRealScans) {
+  SALOAM_REQUIRE_DATA(dir, kSequence);
+  const auto out = out_dir("rules");
+  const Command c = run("--kitti " + dir.string() + " --mode semantic --labels rules --quiet --out " + out.string());
+  ASSERT_EQ(c.status, 0) << c.output;
+  EXPECT_NE(c.output.find("labels rules"), std::string::npos) << c.output;
+  // Frames 0-1 have ground truth, so ghosts are counted even though the labeller labels.
+  EXPECT_NE(c.output.find("ghost points"), std::string::npos) << c.output;
+  const auto poses = trajectory::read_tum(out / "mapped.tum");
+  ASSERT_EQ(poses.size(), 6U);
+  for (std::size_t k = 1; k < poses.size(); ++k) {
+    const Eigen::Isometry3d step = poses.poses[k - 1].T_world_sensor.inverse() * poses.poses[k].T_world_sensor;
+    EXPECT_GT(step.translation().x(), 0.60) << "frame " << k;
+    EXPECT_LT(step.translation().x(), 0.82) << "frame " << k;
+  }
+  // The labeller ran on every scan (its time is a stage) and the map holds several label groups.
+  std::ifstream timings(out / "timings.csv");
+  std::string line;
+  std::getline(timings, line);
+  ASSERT_EQ(line.rfind("index,sequence,stamp_ns,pose_status,odometry_status,mapping_status,degenerate_axes,labels_ms", 0), 0U);
+  std::size_t labelled = 0;
+  while (std::getline(timings, line)) {
+    std::stringstream fields(line);
+    std::string field;
+    for (int i = 0; i < 8; ++i) std::getline(fields, field, ',');
+    labelled += std::stod(field) > 0.0;
+  }
+  EXPECT_EQ(labelled, 6U);
+  const auto map = map::read_map(out / "map.ply");
+  std::set<semantic::LabelGroup> groups;
+  for (const auto& p : map) groups.insert(p.point.group);
+  EXPECT_GE(groups.size(), 3U);
+  EXPECT_EQ(groups.count(semantic::LabelGroup::kInvalid), 0U);
+  std::filesystem::remove_all(out);
+}
+
 TEST(SaloamRun, RefusesBadInputWithAClearMessage) {
   SALOAM_REQUIRE_DATA(dir, kSequence);
   const auto out = out_dir("bad");
@@ -117,9 +154,9 @@ TEST(SaloamRun, RefusesBadInputWithAClearMessage) {
   } cases[] = {
       {"--out " + out.string(), "exactly one of --kitti and --pcap"},
       {"--kitti " + dir.string() + " --mode fancy --out " + out.string(), "'fancy' is not semantic or geometric"},
-      {"--kitti " + dir.string() + " --labels rules --out " + out.string(), "'rules' is not gt or none"},
+      {"--kitti " + dir.string() + " --labels learned --out " + out.string(), "'learned' is not gt, rules or none"},
       {"--kitti " + dir.string() + " --pipeline fast --out " + out.string(), "'fast' is not lockstep or realtime"},
-      {"--kitti " + dir.string() + " --labels gt --quiet --out " + out.string(), "000002.label: missing label file"},
+      {"--kitti " + dir.string() + " --labels gt --quiet --out " + out.string(), "000002.label' does not exist"},
       {"--kitti " + dir.string() + " --first 9 --out " + out.string(), "--first 9 but the sequence has 6 scans"},
       {"--kitti " + (dir / "velodyne").string() + " --out " + out.string(), "no velodyne/ folder"},
       {"--kitti " + dir.string() + " --map-format xyz --out " + out.string(), "'xyz' is not pcd, ply, both or none"},

@@ -14,6 +14,7 @@
 
 #include <fmt/format.h>
 
+#include "core/labeller/label_source_factory.hpp"
 #include "core/map/map_export.hpp"
 #include "core/trajectory/kitti_io.hpp"
 #include "tools/run/run_report.hpp"
@@ -104,31 +105,41 @@ pipeline::PipelineConfig make_config(const Options& o, bool kitti) {
   return config;
 }
 
+// --labels as given, or its default: KITTI ground truth in semantic mode, else none.
+std::string chosen_labels(const Options& o) {
+  if (!o.labels.empty()) return o.labels;
+  return !o.kitti.empty() && o.mode == "semantic" ? "gt" : "none";
+}
+
+// The pipeline's own label source: the rule-based labeller with --labels rules, else none (the
+// scan sources read precomputed labels).
+std::unique_ptr<saloam::semantic::LabelSource> make_labeller(const Options& o) {
+  if (chosen_labels(o) != "rules") return nullptr;
+  return std::make_unique<saloam::labeller::RuleBasedSource>();
+}
+
 std::unique_ptr<run::ScanSource> make_source(const Options& o) {
+  const std::string chosen = chosen_labels(o);
   if (!o.kitti.empty()) {
     run::KittiLabels labels = run::KittiLabels::kNone;
-    const std::string chosen = o.labels.empty() ? (o.mode == "semantic" ? "gt" : "none") : o.labels;
     if (chosen == "gt") {
       labels = run::KittiLabels::kGroundTruth;
-    } else if (chosen != "none") {
-      throw CLI::ValidationError("--labels", fmt::format("'{}' is not gt or none for --kitti (the rule-based labeller "
-                                                         "is not in this build yet)", chosen));
+    } else if (chosen != "none" && chosen != "rules") {
+      throw CLI::ValidationError("--labels", fmt::format("'{}' is not gt, rules or none for --kitti", chosen));
     }
     return std::make_unique<run::KittiSequence>(o.kitti, labels, o.first, o.count);
   }
   if (o.calib.empty() || o.model.empty()) throw CLI::ValidationError("--pcap", "needs --calib and --model");
   run::PcapScansConfig config;
-  if (o.labels == "rules") {
-    throw CLI::ValidationError("--labels", "'rules': the rule-based labeller is not in this build yet");
-  }
-  if (!o.labels.empty() && o.labels != "none") {
+  if (chosen != "none" && chosen != "rules") {
     if (!std::filesystem::is_regular_file(o.labels)) {
-      throw CLI::ValidationError("--labels", fmt::format("'{}' is not a label sidecar file (or none)", o.labels));
+      throw CLI::ValidationError("--labels",
+                                 fmt::format("'{}' is not a label sidecar file (or rules, or none)", o.labels));
     }
     config.labels = o.labels;
   }
   // Ground truth for ghost counts: --truth, else the sidecar next to the capture if there is one.
-  const std::filesystem::path beside = saloam::sim::sidecar_path_for(o.pcap);
+  const std::filesystem::path beside = std::filesystem::path(o.pcap).replace_extension(".labels");
   if (!o.truth.empty()) {
     config.truth = o.truth;
   } else if (!config.labels.empty()) {
@@ -165,12 +176,12 @@ int run_all(const Options& o) {
   const std::filesystem::path out_dir = o.out;
   std::filesystem::create_directories(out_dir);
 
-  pipeline::Pipeline pipeline(config);
+  pipeline::Pipeline pipeline(config, make_labeller(o));
   run::RunReport report;
   run::RunSummary summary;
   summary.input = source->describe();
-  summary.mode = fmt::format("{} features, {} pipeline, mapping {}, dynamic filter 2 {}, deskew {}", o.mode,
-                             o.pipeline_mode, o.no_mapping ? "off" : "on", o.no_dynamic_filter ? "off" : "on",
+  summary.mode = fmt::format("{} features, labels {}, {} pipeline, mapping {}, dynamic filter 2 {}, deskew {}", o.mode,
+                             chosen_labels(o), o.pipeline_mode, o.no_mapping ? "off" : "on", o.no_dynamic_filter ? "off" : "on",
                              config.odometry.odometry.deskew ? "on" : "off");
   Progress progress(!o.quiet, source->expected_scans());
   const auto start = std::chrono::steady_clock::now();
@@ -237,8 +248,8 @@ int main(int argc, char** argv) {
   app.add_option("--model", o.model, "with --pcap: hdl64e-s2, hdl64e-s2.1, hdl64e-s3, hdl32e or vlp16");
   app.add_option("--return", o.return_mode, "with --pcap: strongest, last or dual")->capture_default_str();
   app.add_option("--labels", o.labels,
-                 "--kitti: gt (labels/*.label) or none (default: gt in semantic mode, else none); --pcap: a label "
-                 "sidecar (ground truth, carries motion) or none (default)");
+                 "--kitti: gt (labels/*.label), rules (the rule-based labeller) or none (default: gt in semantic "
+                 "mode, else none); --pcap: a label sidecar (ground truth, carries motion), rules or none (default)");
   app.add_option("--truth", o.truth,
                  "--pcap: label sidecar used only to count ghosts in the map (default: the --labels sidecar, or "
                  "<capture>.labels if it exists)")

@@ -62,7 +62,7 @@ void RunReport::write_timings(const std::filesystem::path& path) const {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
   out << "index,sequence,stamp_ns,pose_status,odometry_status,mapping_status,degenerate_axes,"
-         "filter_ms,features_ms,odometry_association_ms,odometry_solve_ms,odometry_degeneracy_ms,deskew_ms,"
+         "labels_ms,filter_ms,features_ms,odometry_association_ms,odometry_solve_ms,odometry_degeneracy_ms,deskew_ms,"
          "odometry_ms,visibility_ms,map_prepare_ms,map_downsample_ms,map_association_ms,map_solve_ms,"
          "map_degeneracy_ms,map_filter_ms,map_insert_ms,mapping_ms,kept_points,edges,planes,"
          "odometry_correspondences,map_correspondences,map_edges,map_planes,map_cubes,seen_through,"
@@ -75,7 +75,8 @@ void RunReport::write_timings(const std::filesystem::path& path) const {
     const auto& t = map.timings;
     out << fmt::format("{},{},{},{},{},{},{},", r.index, r.pose.scan_sequence, r.pose.sensor_stamp_ns, r.pose.status,
                        r.odometry_status, m ? static_cast<long long>(map.status) : -1LL, r.pose.degenerate_axes)
-        << fmt::format("{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},", o.filter_ms, o.features_ms,
+        << fmt::format("{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},", r.labels_ms, o.filter_ms,
+                       o.features_ms,
                        o.association_ms, o.solve_ms, o.degeneracy_ms, o.deskew_ms, o.total_ms, r.visibility_ms)
         << fmt::format("{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},", t.prepare_ms, t.downsample_ms,
                        t.association_ms, t.solve_ms, t.degeneracy_ms, t.filter_ms, t.insert_ms, t.total_ms)
@@ -115,21 +116,23 @@ void RunReport::write(const std::filesystem::path& dir, const std::optional<Eige
 
   // Per-stage figures.
   std::vector<std::pair<std::string, std::vector<double>>> stages = {
-      {"filter", {}}, {"features", {}}, {"odometry", {}}, {"visibility", {}}, {"map_prepare", {}},
-      {"map_association", {}}, {"map_solve", {}}, {"map_filter", {}}, {"map_insert", {}}, {"mapping", {}}};
+      {"labels", {}},          {"filter", {}},    {"features", {}},   {"odometry", {}},
+      {"visibility", {}},      {"map_prepare", {}}, {"map_association", {}}, {"map_solve", {}},
+      {"map_filter", {}},      {"map_insert", {}}, {"mapping", {}}};
   for (const auto& r : results_) {
-    stages[0].second.push_back(r.odometry_timings.filter_ms);
-    stages[1].second.push_back(r.odometry_timings.features_ms);
-    stages[2].second.push_back(r.odometry_timings.total_ms);
-    stages[3].second.push_back(r.visibility_ms);
+    stages[0].second.push_back(r.labels_ms);
+    stages[1].second.push_back(r.odometry_timings.filter_ms);
+    stages[2].second.push_back(r.odometry_timings.features_ms);
+    stages[3].second.push_back(r.odometry_timings.total_ms);
+    stages[4].second.push_back(r.visibility_ms);
   }
   for (const auto& m : reports_) {
-    stages[4].second.push_back(m.timings.prepare_ms + m.timings.downsample_ms);
-    stages[5].second.push_back(m.timings.association_ms);
-    stages[6].second.push_back(m.timings.solve_ms + m.timings.degeneracy_ms);
-    stages[7].second.push_back(m.timings.filter_ms);
-    stages[8].second.push_back(m.timings.insert_ms);
-    stages[9].second.push_back(m.timings.total_ms);
+    stages[5].second.push_back(m.timings.prepare_ms + m.timings.downsample_ms);
+    stages[6].second.push_back(m.timings.association_ms);
+    stages[7].second.push_back(m.timings.solve_ms + m.timings.degeneracy_ms);
+    stages[8].second.push_back(m.timings.filter_ms);
+    stages[9].second.push_back(m.timings.insert_ms);
+    stages[10].second.push_back(m.timings.total_ms);
   }
   const double scans_per_s = summary.wall_s > 0.0 ? static_cast<double>(results_.size()) / summary.wall_s : 0.0;
   nlohmann::json json;
@@ -146,6 +149,7 @@ void RunReport::write(const std::filesystem::path& dir, const std::optional<Eige
   json["input_dropped"] = summary.stats.input_dropped;
   json["mapping_dropped"] = summary.stats.mapping_dropped;
   json["results_dropped"] = summary.stats.results_dropped;
+  json["label_failures"] = summary.stats.label_failures;
   std::size_t held = 0, degenerate = 0, lagging = 0;
   for (const auto& r : results_) {
     held += (r.pose.status & kPoseHeld) != 0;

@@ -36,36 +36,20 @@ std::vector<std::int64_t> read_times(const std::filesystem::path& path) {
   return stamps;
 }
 
-// The next scan of a sidecar, checked against the decoded scan it must describe.
-void read_aligned(sim::LabelSidecarReader& reader, const std::filesystem::path& path, const Scan& scan,
-                  std::vector<std::uint32_t>& out) {
-  auto record = reader.next();
-  if (!record) {
-    throw std::runtime_error(fmt::format("{}: ends before scan {} of the capture", path.string(), scan.sequence));
-  }
-  if (record->sequence != scan.sequence || record->labels.size() != scan.points.size()) {
-    throw std::runtime_error(fmt::format("{}: scan {} has {} labels, but the capture's scan {} has {} points (was it "
-                                         "written for this capture, model and cut azimuth?)",
-                                         path.string(), record->sequence, record->labels.size(), scan.sequence,
-                                         scan.points.size()));
-  }
-  out.swap(record->labels);
-}
-
-std::unique_ptr<sim::LabelSidecarReader> open_sidecar(const std::filesystem::path& path, std::uint16_t cut_azimuth_cdeg) {
+std::unique_ptr<semantic::SidecarLabels> open_sidecar(const std::filesystem::path& path, std::uint16_t cut_azimuth_cdeg) {
   if (path.empty()) return nullptr;
-  auto reader = std::make_unique<sim::LabelSidecarReader>(path);
-  if (reader->header().cut_azimuth_cdeg != cut_azimuth_cdeg) {
+  auto labels = std::make_unique<semantic::SidecarLabels>(path);
+  if (labels->header().cut_azimuth_cdeg != cut_azimuth_cdeg) {
     throw std::runtime_error(fmt::format("{}: written for scans cut at {} (0.01 deg), the assembler cuts at {}",
-                                         path.string(), reader->header().cut_azimuth_cdeg, cut_azimuth_cdeg));
+                                         path.string(), labels->header().cut_azimuth_cdeg, cut_azimuth_cdeg));
   }
-  return reader;
+  return labels;
 }
 
 }  // namespace
 
 KittiSequence::KittiSequence(const std::filesystem::path& dir, KittiLabels labels, std::size_t first, std::size_t count)
-    : dir_(dir), labels_(labels), first_(first) {
+    : dir_(dir), labels_(labels), first_(first), label_files_(dir) {
   const auto velodyne = dir / "velodyne";
   if (!std::filesystem::is_directory(velodyne)) {
     throw std::runtime_error(dir.string() + ": no velodyne/ folder (expected a KITTI sequence folder)");
@@ -108,14 +92,17 @@ bool KittiSequence::next(pipeline::ScanInput& input) {
   input.truth_labels.clear();
   input.label_kind = preprocess::LabelKind::kNone;
   if (labels_ == KittiLabels::kGroundTruth) {
-    auto label_path = dir_ / "labels" / bin.filename();
-    label_path.replace_extension(".label");
-    if (!std::filesystem::exists(label_path)) {
-      throw std::runtime_error(label_path.string() + ": missing label file (--labels gt needs one per scan)");
+    try {
+      label_files_.label(input.scan, scan_labels_);
+    } catch (const semantic::LabelSourceError& e) {
+      throw std::runtime_error(std::string(e.what()) + " (--labels gt needs one per scan)");
     }
-    input.labels = kitti::read_label_file(label_path, input.scan.points.size());
+    input.labels.swap(scan_labels_.words);
     input.truth_labels = input.labels;
     input.label_kind = preprocess::LabelKind::kWithMotion;
+  } else if (std::filesystem::exists(label_files_.file_for(input.scan.sequence))) {
+    label_files_.label(input.scan, scan_labels_);
+    input.truth_labels.swap(scan_labels_.words);
   }
   ++next_;
   return true;
@@ -123,7 +110,7 @@ bool KittiSequence::next(pipeline::ScanInput& input) {
 
 std::string KittiSequence::describe() const {
   return fmt::format("KITTI sequence {} (scans {}..{}, {}, {})", dir_.string(), first_, first_ + bins_.size() - 1,
-                     labels_ == KittiLabels::kGroundTruth ? "ground-truth labels" : "no labels",
+                     labels_ == KittiLabels::kGroundTruth ? "ground-truth labels" : "no precomputed labels",
                      have_times_ ? "times.txt" : "stamps 0.1 s apart");
 }
 
@@ -159,18 +146,22 @@ bool PcapScans::next(pipeline::ScanInput& input) {
     if (ready_.empty()) return false;
     Scan scan = std::move(ready_.front());
     ready_.pop_front();
+    if (skipped_ < config_.first) {
+      ++skipped_;  // the sidecars pass over its record when the next scan asks for its own
+      continue;
+    }
     input.labels.clear();
     input.truth_labels.clear();
     input.label_kind = preprocess::LabelKind::kNone;
-    if (labels_) read_aligned(*labels_, config_.labels, scan, input.labels);
-    if (truth_) read_aligned(*truth_, config_.truth, scan, input.truth_labels);
-    if (skipped_ < config_.first) {
-      ++skipped_;
-      continue;
-    }
     if (labels_) {
+      labels_->label(scan, scan_labels_);
+      input.labels.swap(scan_labels_.words);
       input.label_kind = preprocess::LabelKind::kWithMotion;  // ground truth carries motion
       if (config_.truth == config_.labels) input.truth_labels = input.labels;
+    }
+    if (truth_) {
+      truth_->label(scan, scan_labels_);
+      input.truth_labels.swap(scan_labels_.words);
     }
     input.scan = std::move(scan);
     ++delivered_;

@@ -16,7 +16,7 @@
 #include "drivers/velodyne/decoder.hpp"
 #include "drivers/velodyne/packet_counters.hpp"
 #include "drivers/velodyne/scan_assembler.hpp"
-#include "tools/sim/output/label_sidecar.hpp"
+#include "core/semantic/precomputed_labels.hpp"
 
 namespace saloam::run {
 
@@ -35,6 +35,8 @@ enum class KittiLabels { kGroundTruth, kNone };
 
 /// A KITTI odometry sequence folder: velodyne/NNNNNN.bin, optional labels/NNNNNN.label
 /// (SemanticKITTI ground truth, which carries motion), optional times.txt (else 0.1 s apart).
+/// With kNone the scans go without labels (the pipeline's label source, if any, labels them);
+/// the ground truth still serves for ghost counts where a scan has its label file.
 class KittiSequence final : public ScanSource {
  public:
   KittiSequence(const std::filesystem::path& dir, KittiLabels labels, std::size_t first, std::size_t count);
@@ -52,6 +54,8 @@ class KittiSequence final : public ScanSource {
   std::size_t first_ = 0;
   std::size_t next_ = 0;
   bool have_times_ = false;
+  semantic::KittiLabelFiles label_files_;
+  semantic::ScanLabels scan_labels_;
 };
 
 struct PcapScansConfig {
@@ -64,7 +68,7 @@ struct PcapScansConfig {
   std::size_t first = 0;  ///< scans to skip
   std::size_t count = 0;  ///< scans to read, 0 = all
   /// Label sidecar (docs/label-sidecar.md) whose labels the pipeline uses (they carry motion);
-  /// empty: no labels.
+  /// empty: the scans go without labels.
   std::filesystem::path labels;
   /// Label sidecar used only as ground truth (ghost counts); empty: none.
   std::filesystem::path truth;
@@ -92,9 +96,9 @@ class PcapScans final : public ScanSource {
   bool finished_ = false;
   std::size_t skipped_ = 0;
   std::size_t delivered_ = 0;
-  // The simulator's reader until the pipeline's own (task F) is merged.
-  std::unique_ptr<sim::LabelSidecarReader> labels_;
-  std::unique_ptr<sim::LabelSidecarReader> truth_;
+  std::unique_ptr<semantic::SidecarLabels> labels_;
+  std::unique_ptr<semantic::SidecarLabels> truth_;
+  semantic::ScanLabels scan_labels_;
 };
 
 }  // namespace saloam::run
