@@ -1,6 +1,7 @@
 #include "core/pipeline/pipeline.hpp"
 
 #include <chrono>
+#include <ctime>
 #include <stdexcept>
 #include <string>
 
@@ -11,6 +12,12 @@ using Clock = std::chrono::steady_clock;
 
 double elapsed_ms(Clock::time_point since) {
   return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
+}
+
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 ring::FullPolicy policy_for(PipelineMode mode) {
@@ -96,6 +103,8 @@ PipelineStats Pipeline::stats() const {
   s.input_dropped = input_dropped_.load(std::memory_order_relaxed);
   s.odometry_done = odometry_done_.load(std::memory_order_relaxed);
   s.label_failures = label_failures_.load(std::memory_order_relaxed);
+  s.odometry_cpu_s = odometry_cpu_s_.load(std::memory_order_relaxed);
+  s.mapping_cpu_s = mapping_cpu_s_.load(std::memory_order_relaxed);
   const ring::RingCounters to_mapping = to_mapping_.counters();
   s.mapping_dropped = to_mapping.dropped_oldest + to_mapping.dropped_newest;
   s.mapped = mapped_.load(std::memory_order_relaxed);
@@ -204,6 +213,7 @@ void Pipeline::odometry_loop() {
     } else {
       results_.try_push(result);
     }
+    odometry_cpu_s_.store(thread_cpu_s(), std::memory_order_relaxed);
     odometry_done_.fetch_add(1, std::memory_order_relaxed);
   }
   to_mapping_.close();
@@ -215,6 +225,7 @@ void Pipeline::mapping_loop() {
   mapping::MappingOutput out;
   while (to_mapping_.pop_wait(input)) {
     mapping_step(input, out);
+    mapping_cpu_s_.store(thread_cpu_s(), std::memory_order_relaxed);
     mapped_.fetch_add(1, std::memory_order_acq_rel);
     mapped_.notify_all();
     mapping_reports_.try_push(out);

@@ -112,6 +112,10 @@ struct PipelineStats {
   std::uint64_t mapping_dropped = 0;  ///< scans mapping never saw: its queue was full (real time)
   std::uint64_t mapped = 0;           ///< scans through mapping
   std::uint64_t results_dropped = 0;  ///< results the consumer did not pop in time (real time)
+  /// CPU time each thread used so far, s (CLOCK_THREAD_CPUTIME_ID, read after every scan): the
+  /// throughput bound on free cores, which wall times on a shared machine do not show.
+  double odometry_cpu_s = 0.0;
+  double mapping_cpu_s = 0.0;
 };
 
 class Pipeline {
@@ -175,6 +179,8 @@ class Pipeline {
   std::atomic<std::uint64_t> input_dropped_{0};
   std::atomic<std::uint64_t> odometry_done_{0};
   std::atomic<std::uint64_t> label_failures_{0};
+  std::atomic<double> odometry_cpu_s_{0.0};
+  std::atomic<double> mapping_cpu_s_{0.0};
   std::atomic<bool> finished_{false};
   bool joined_ = false;
   std::thread odometry_thread_;

@@ -207,6 +207,7 @@ int run_all(const Options& o) {
   while (pipeline.pop(result)) take(result);
   while (pipeline.pop_mapping(mapped)) report.add(mapped);
   summary.wall_s = elapsed_s();
+  summary.reader_cpu_s = run::thread_cpu_s();
   pipeline.join();
   progress.done();
   summary.rss_end_kb = run::resident_kb();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <stdexcept>
 
@@ -50,6 +51,12 @@ std::uint64_t resident_kb() {
     if (line.rfind("VmRSS:", 0) == 0) return std::stoull(line.substr(6));
   }
   return 0;
+}
+
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 const mapping::MappingOutput* RunReport::report_of(std::uint64_t index) const {
@@ -150,6 +157,17 @@ void RunReport::write(const std::filesystem::path& dir, const std::optional<Eige
   json["mapping_dropped"] = summary.stats.mapping_dropped;
   json["results_dropped"] = summary.stats.results_dropped;
   json["label_failures"] = summary.stats.label_failures;
+  const double scans = std::max<double>(1.0, static_cast<double>(results_.size()));
+  const double odometry_cpu_ms = 1e3 * summary.stats.odometry_cpu_s / scans;
+  const double mapping_cpu_ms = reports_.empty() ? 0.0 : 1e3 * summary.stats.mapping_cpu_s / static_cast<double>(reports_.size());
+  const double reader_cpu_ms = 1e3 * summary.reader_cpu_s / scans;
+  // Two free cores, three threads: the busiest thread, or the total shared by two cores.
+  const double bound = std::min(1e3 / std::max({odometry_cpu_ms, mapping_cpu_ms, reader_cpu_ms, 1e-3}),
+                                2e3 / std::max(odometry_cpu_ms + mapping_cpu_ms + reader_cpu_ms, 1e-3));
+  json["reader_thread_cpu_ms_per_scan"] = reader_cpu_ms;
+  json["odometry_thread_cpu_ms_per_scan"] = odometry_cpu_ms;
+  json["mapping_thread_cpu_ms_per_scan"] = mapping_cpu_ms;
+  json["cpu_bound_scans_per_s"] = bound;
   std::size_t held = 0, degenerate = 0, lagging = 0;
   for (const auto& r : results_) {
     held += (r.pose.status & kPoseHeld) != 0;
@@ -163,6 +181,9 @@ void RunReport::write(const std::filesystem::path& dir, const std::optional<Eige
   std::printf("saloam-run: %s\n  %s\n", summary.input.c_str(), summary.mode.c_str());
   std::printf("  %zu scans in %.2f s: %.1f scans/s end to end; %zu mapped, %zu held, %zu degenerate, %zu lagging\n",
               results_.size(), summary.wall_s, scans_per_s, reports_.size(), held, degenerate, lagging);
+  std::printf("  CPU per scan: reader %.1f ms, odometry thread %.1f ms, mapping thread %.1f ms (bound on two free "
+              "cores: %.1f scans/s)\n",
+              reader_cpu_ms, odometry_cpu_ms, mapping_cpu_ms, bound);
   std::printf("  %-16s %8s %8s %8s %8s\n", "stage (ms)", "mean", "p50", "p95", "max");
   for (const auto& [name, values] : stages) {
     const Stat s = stat_of(values);
