@@ -52,6 +52,19 @@ std::string slurp(const std::filesystem::path& path) {
   return s.str();
 }
 
+// The six frames' steps: stereo VO (ORB-SLAM2, S-PTAM) and LiDAR ICP give 0.67-0.76 m and
+// 0.16-0.27 deg per frame here.
+void expect_stereo_like_steps(const std::filesystem::path& tum) {
+  const auto poses = trajectory::read_tum(tum);
+  ASSERT_EQ(poses.size(), 6U);
+  for (std::size_t k = 1; k < poses.size(); ++k) {
+    const Eigen::Isometry3d step = poses.poses[k - 1].T_world_sensor.inverse() * poses.poses[k].T_world_sensor;
+    EXPECT_GT(step.translation().x(), 0.60) << "frame " << k;
+    EXPECT_LT(step.translation().x(), 0.82) << "frame " << k;
+    EXPECT_LT(Eigen::AngleAxisd(step.rotation()).angle() * 180.0 / 3.14159265358979, 0.45) << "frame " << k;
+  }
+}
+
 TEST(SaloamRun, GeometricModeOnTheRealScans) {
   SALOAM_REQUIRE_DATA(dir, kSequence);
   const auto out = out_dir("geometric");
@@ -64,15 +77,7 @@ TEST(SaloamRun, GeometricModeOnTheRealScans) {
                            "summary.json", "map.pcd", "map.ply"}) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
   }
-  const auto poses = trajectory::read_tum(out / "mapped.tum");
-  ASSERT_EQ(poses.size(), 6U);
-  // Stereo VO (ORB-SLAM2, S-PTAM) and LiDAR ICP give 0.67-0.76 m and 0.16-0.27 deg per frame here.
-  for (std::size_t k = 1; k < poses.size(); ++k) {
-    const Eigen::Isometry3d step = poses.poses[k - 1].T_world_sensor.inverse() * poses.poses[k].T_world_sensor;
-    EXPECT_GT(step.translation().x(), 0.60) << "frame " << k;
-    EXPECT_LT(step.translation().x(), 0.82) << "frame " << k;
-    EXPECT_LT(Eigen::AngleAxisd(step.rotation()).angle() * 180.0 / 3.14159265358979, 0.45) << "frame " << k;
-  }
+  expect_stereo_like_steps(out / "mapped.tum");
   // The camera-frame file is the same trajectory seen through calib.txt's Tr: z forward.
   const auto camera = trajectory::read_kitti_poses(out / "mapped_kitti.txt");
   ASSERT_EQ(camera.size(), 6U);
@@ -117,13 +122,7 @@ TEST(SaloamRun, SemanticModeWithRuleLabelsOnTheRealScans) {
   EXPECT_NE(c.output.find("labels rules"), std::string::npos) << c.output;
   // Frames 0-1 have ground truth, so ghosts are counted even though the labeller labels.
   EXPECT_NE(c.output.find("ghost points"), std::string::npos) << c.output;
-  const auto poses = trajectory::read_tum(out / "mapped.tum");
-  ASSERT_EQ(poses.size(), 6U);
-  for (std::size_t k = 1; k < poses.size(); ++k) {
-    const Eigen::Isometry3d step = poses.poses[k - 1].T_world_sensor.inverse() * poses.poses[k].T_world_sensor;
-    EXPECT_GT(step.translation().x(), 0.60) << "frame " << k;
-    EXPECT_LT(step.translation().x(), 0.82) << "frame " << k;
-  }
+  expect_stereo_like_steps(out / "mapped.tum");
   // The labeller ran on every scan (its time is a stage) and the map holds several label groups.
   std::ifstream timings(out / "timings.csv");
   std::string line;
