@@ -268,14 +268,16 @@ std::vector<ScanResult> run_inputs(std::vector<ScanInput> inputs, std::unique_pt
 // thread, with the same poses as when the same labels are pushed; a scan the source cannot
 // label goes on unlabelled and is counted.
 TEST(Pipeline, LabelSourceLabelsScansPushedWithoutLabels) {
-  constexpr int kScans = 12;
+  constexpr int kScans = 10;
   test::Scene scene = test::Scene::street(kSpeed * kScans * 0.1 + 20.0, 42);
   scene.add_traffic(kSpeed);
+  test::Sensor sensor;
+  sensor.azimuth_steps = 900;  // three runs of the drive: keep it quick under TSan
   std::vector<ScanInput> labelled(kScans);
   for (int k = 0; k < kScans; ++k) {
     const double t = 0.1 * k;
     test::RenderedScan rendered =
-        test::render(scene, test::drive_pose(t, kSpeed, kYawRate), t, test::Sensor{}, static_cast<std::uint64_t>(k));
+        test::render(scene, test::drive_pose(t, kSpeed, kYawRate), t, sensor, static_cast<std::uint64_t>(k));
     labelled[static_cast<std::size_t>(k)].scan = std::move(rendered.scan);
     labelled[static_cast<std::size_t>(k)].labels = std::move(rendered.without_motion);
     labelled[static_cast<std::size_t>(k)].label_kind = preprocess::LabelKind::kWithoutMotion;
