@@ -40,7 +40,8 @@ void ScanAssembler::close(ScanCloseReason reason) {
   if (!open_) return;
   open_ = false;
   last_scan_points_ = scan_.points.size();
-  if (!starts_at_cut_ && !config_.emit_partial_scans) {
+  const bool keep = starts_at_cut_ && (reason != ScanCloseReason::kEndOfStream || config_.emit_end_of_stream_scan);
+  if (!keep && !config_.emit_partial_scans) {
     ++partial_scans_dropped_;
     return;
   }

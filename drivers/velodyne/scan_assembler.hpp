@@ -40,6 +40,10 @@ struct ScanAssemblerConfig {
   /// Emit partial scans: those that did not begin at a cut (the stream's first scan, the first
   /// after a stall or a time jump). Downstream stages expect whole revolutions, hence off.
   bool emit_partial_scans = false;
+  /// Emit the scan finish() closes, which ends with the data short of the cut (a partial scan
+  /// too) when it began at a cut. On by default: kitti2pcap and the simulator need a
+  /// recording's last packets; saloam-decode turns it off unless --partial.
+  bool emit_end_of_stream_scan = true;
   /// Points reserved when a scan opens, at least (one allocation per scan, none per packet);
   /// later scans reserve 1/8 more than the previous one had, so dual-return scans (~220 k
   /// points) stop reallocating after the first.

@@ -53,14 +53,15 @@ std::string read_file(const std::filesystem::path& path) {
 class DecodeTool : public ::testing::Test {
  protected:
   test::RunResult decode(const std::string& pcap, const std::string& model, const std::string& calib,
-                         const std::string& format, const std::filesystem::path& out) {
+                         const std::string& format, const std::filesystem::path& out,
+                         const std::vector<std::string>& extra = {}) {
     const auto pcap_path = saloam::test::data_file(pcap);
     const auto calib_path = saloam::test::data_file(calib);
     if (pcap_path.empty() || calib_path.empty()) return {-2, "", ""};
-    return test::run_tool(saloam::test::bin_file("saloam-decode"),
-                          {"--pcap", pcap_path.string(), "--model", model, "--calib", calib_path.string(), "--format",
-                           format, "--out", out.string()},
-                          dir_.path());
+    std::vector<std::string> args{"--pcap", pcap_path.string(), "--model",  model,
+                                  "--calib", calib_path.string(), "--format", format, "--out", out.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return test::run_tool(saloam::test::bin_file("saloam-decode"), args, dir_.path());
   }
   test::ScratchDir dir_;
 };
@@ -76,8 +77,9 @@ TEST_F(DecodeTool, WritesOneCsvPerScanWithTheDocumentedColumns) {
   const auto result = decode(kVlp16Pcap, "vlp16", kVlp16Calib, "csv", out);
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const auto rows = scan_rows(result.out);
-  ASSERT_EQ(rows.size(), 50u) << "49 whole revolutions and the end-of-stream scan";
-  EXPECT_EQ(rows.back().close, "end-of-stream");
+  // Without --partial only whole revolutions: not the partial start, not the end-of-stream scan.
+  ASSERT_EQ(rows.size(), 49u) << "49 whole revolutions";
+  for (const ScanRow& row : rows) EXPECT_EQ(row.close, "azimuth-cut") << row.scan;
   for (const ScanRow& row : {rows.front(), rows[25], rows.back()}) {
     ASSERT_EQ(row.file, (out / fmt::format("{:06}.csv", row.scan)).string());
     std::istringstream in(read_file(row.file));
@@ -102,7 +104,17 @@ TEST_F(DecodeTool, WritesOneCsvPerScanWithTheDocumentedColumns) {
   EXPECT_TRUE(refused || taken) << result.out;
   EXPECT_NE(result.out.find("packets: received 2269, "), std::string::npos) << result.out;
   EXPECT_NE(result.out.find("foreign_source 367, not_udp 0, time_jump 0, ring_full 0"), std::string::npos) << result.out;
-  EXPECT_NE(result.out.find("scans: 50 emitted, 1 partial dropped"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("scans: 49 emitted, 2 partial dropped"), std::string::npos) << result.out;
+
+  // --partial adds both partial scans, the first and the end-of-stream one.
+  const auto partial = decode(kVlp16Pcap, "vlp16", kVlp16Calib, "none", out, {"--partial"});
+  ASSERT_EQ(partial.exit_code, 0) << partial.err;
+  const auto all_rows = scan_rows(partial.out);
+  ASSERT_EQ(all_rows.size(), 51u);
+  EXPECT_EQ(all_rows.front().close, "azimuth-cut");
+  EXPECT_EQ(all_rows.back().close, "end-of-stream");
+  EXPECT_EQ(all_rows[1].points, rows[0].points);
+  EXPECT_NE(partial.out.find("scans: 51 emitted, 0 partial dropped"), std::string::npos) << partial.out;
 }
 
 TEST_F(DecodeTool, PlyPcdAndKittiFilesMatchTheirPointCounts) {
@@ -113,7 +125,7 @@ TEST_F(DecodeTool, PlyPcdAndKittiFilesMatchTheirPointCounts) {
     const auto result = decode(kHdl32ePcap, "hdl32e", kHdl32eCalib, format, out);
     ASSERT_EQ(result.exit_code, 0) << result.err;
     const auto rows = scan_rows(result.out);
-    ASSERT_EQ(rows.size(), 18u) << "17 whole revolutions and the end-of-stream scan";
+    ASSERT_EQ(rows.size(), 17u) << "17 whole revolutions";
     for (const ScanRow& row : rows) {
       const std::string bytes = read_file(row.file);
       if (format == "kitti") {
@@ -149,7 +161,7 @@ TEST_F(DecodeTool, SameCaptureSameBytesAndNoFilesForNone) {
   const auto none = decode(kHdl32ePcap, "hdl32e", kHdl32eCalib, "none", dir_ / "none");
   ASSERT_EQ(none.exit_code, 0) << none.err;
   EXPECT_FALSE(std::filesystem::exists(dir_ / "none"));
-  EXPECT_EQ(scan_rows(none.out).size(), 18u);
+  EXPECT_EQ(scan_rows(none.out).size(), 17u);
 }
 
 TEST_F(DecodeTool, BadInputFailsWithAClearMessage) {

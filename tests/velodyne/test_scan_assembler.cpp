@@ -120,6 +120,32 @@ TEST(ScanAssembler, DropsPartialScansByDefault) {
   EXPECT_GE(out.scans[0].points.front().azimuth_cdeg, 18000);
 }
 
+// The scan finish() closes ends with the data, short of the cut: a partial scan. It is emitted
+// by default (kitti2pcap and the simulator need a recording's last packets) and dropped, and
+// counted, with emit_end_of_stream_scan off (saloam-decode without --partial).
+TEST(ScanAssembler, EndOfStreamScanFollowsItsOwnSwitch) {
+  for (const bool keep_end : {true, false}) {
+    for (const bool partial : {true, false}) {
+      SCOPED_TRACE(testing::Message() << "emit_end_of_stream_scan " << keep_end << ", emit_partial_scans " << partial);
+      Stream stream;
+      Collector out;
+      ScanAssemblerConfig config;
+      config.emit_end_of_stream_scan = keep_end;
+      config.emit_partial_scans = partial;
+      ScanAssembler assembler(config, out.sink());
+      // 800 packets = 4800 firings: cuts at firings 56, 2056, 4056; firings 4056..4799 remain.
+      for (int p = 0; p < 800; ++p) assembler.push(stream.next(), stream.counters);
+      assembler.finish();
+      const bool end_kept = keep_end || partial;  // partial scans include the last
+      ASSERT_EQ(out.scans.size(), 2U + (partial ? 1U : 0U) + (end_kept ? 1U : 0U));
+      EXPECT_EQ(assembler.partial_scans_dropped(), (partial ? 0U : 1U) + (end_kept ? 0U : 1U));
+      EXPECT_EQ(out.scans.back().close_reason, end_kept ? ScanCloseReason::kEndOfStream : ScanCloseReason::kAzimuthCut);
+      // Only the drop of the last scan changes: sequences stay dense.
+      for (std::size_t i = 0; i < out.scans.size(); ++i) EXPECT_EQ(out.scans[i].sequence, i);
+    }
+  }
+}
+
 // Time offsets, by hand: scan 1 starts at firing 56 = firing 2 of packet 9. Packet 9's device
 // stamp is 1 000 000 + 9 x 288 us; its first firing is 288 us earlier; firing 2 starts 96 us
 // later. A point of packet 10 (scan packet 1), block 3 (firing 1, lower), channel 6 fired

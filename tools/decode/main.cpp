@@ -80,6 +80,7 @@ int run(const Options& options) {
   velodyne::ScanAssemblerConfig assembler_config;
   assembler_config.cut_azimuth_cdeg = options.cut_azimuth_cdeg;
   assembler_config.emit_partial_scans = options.partial;
+  assembler_config.emit_end_of_stream_scan = options.partial;
   std::uint64_t points_written = 0;
   std::printf("scan,points,packets,duration_ms,azimuth_coverage_deg,close,device_stamp_ns,file\n");
   velodyne::ScanAssembler assembler(assembler_config, [&](saloam::Scan&& scan) {
@@ -134,7 +135,7 @@ int main(int argc, char** argv) {
   app.add_option("--cut-azimuth", options.cut_azimuth_cdeg, "azimuth where scans start, 0.01 deg")
       ->capture_default_str()
       ->check(CLI::Range(0, 35999));
-  app.add_flag("--partial", options.partial, "also write the partial first/last scans");
+  app.add_flag("--partial", options.partial, "also write the partial scans: the first (and the first after a stall or time jump) and the end-of-stream one");
   CLI11_PARSE(app, argc, argv);
   try {
     return run(options);
