@@ -18,6 +18,7 @@ struct PacketCounters {
   std::atomic<std::uint64_t> not_udp{0};       ///< pcap frames that are not IPv4/UDP data packets
   std::atomic<std::uint64_t> time_jump{0};     ///< device time went backwards or jumped
   std::atomic<std::uint64_t> ring_full{0};     ///< dropped because the next stage was full
+  std::atomic<std::uint64_t> kernel_drops{0};  ///< UDP datagrams the kernel dropped (full buffer), not in received
 
   static void bump(std::atomic<std::uint64_t>& counter) { counter.fetch_add(1, std::memory_order_relaxed); }
 };
