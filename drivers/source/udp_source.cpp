@@ -201,6 +201,8 @@ bool UdpSource::receive_batch() {
         std::uint32_t drops = 0;
         std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
         stats_.kernel_drops = drops;  // cumulative since the socket was opened
+        // One writer (this thread); the status thread reads it.
+        counters_->kernel_drops.store(drops, std::memory_order_relaxed);
       }
     }
     if (packet.host_stamp_ns == 0) {

@@ -188,6 +188,8 @@ TEST(UdpSource, CountsWhatTheKernelDroppedOnAFullBuffer) {
   ++got;
   EXPECT_LT(got, 201u) << "the small buffer must have overflowed";
   EXPECT_EQ(got + source.stats().kernel_drops, 201u) << "every datagram received or counted as dropped";
+  // The status thread reads PacketCounters, not the source's own stats: the drops must be there.
+  EXPECT_EQ(counters.kernel_drops.load(), source.stats().kernel_drops);
 }
 
 TEST(UdpSource, JoinsAMulticastGroup) {
