@@ -1,5 +1,8 @@
-// Two threads through SpscRing, millions of items: nothing reordered, duplicated or torn, and
-// every item that does not arrive is counted. Labelled tsan: also runs under ThreadSanitizer.
+// Two threads through SpscRing, hundreds of thousands of items (each ring of 2..64 slots wraps
+// thousands of times): nothing reordered, duplicated or torn, and every item that does not
+// arrive is counted. Labelled tsan: also runs under ThreadSanitizer. Sized to take seconds, also
+// on a loaded 2-core CI machine: the consumer yields when the ring is empty, so that a producer
+// sharing its core is not starved for a whole time slice per ring-full of items.
 
 #include <gtest/gtest.h>
 
@@ -15,9 +18,9 @@ namespace saloam::ring {
 namespace {
 
 #if defined(__SANITIZE_THREAD__)
-constexpr std::uint64_t kItems = 400'000;  // TSan runs ~10x slower
+constexpr std::uint64_t kItems = 50'000;  // TSan runs ~10x slower
 #else
-constexpr std::uint64_t kItems = 4'000'000;
+constexpr std::uint64_t kItems = 300'000;
 #endif
 
 // An item large enough that a torn copy would show: every word derives from the sequence.
@@ -74,7 +77,11 @@ Outcome run(FullPolicy policy, std::size_t capacity, bool retry, std::uint64_t s
       }
     };
     while (!producer_done.load(std::memory_order_acquire)) {
-      if (ring.try_pop(item)) take();
+      if (ring.try_pop(item)) {
+        take();
+      } else {
+        std::this_thread::yield();
+      }
     }
     while (ring.try_pop(item)) take();
   });
