@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "drivers/udp_pose/le_bytes.hpp"
 
 namespace saloam::udp_pose {
@@ -15,6 +17,10 @@ enum Offset : std::size_t {
   kVelocity = 104, kAngularRate = 116, kCovariance = 128, kDegenerate = 152, kLabelSource = 153,
   kReserved = 154,  // CRC-32 at 156
 };
+
+// Accepted |norm - 1| of the quaternion: doubles written from a float rotation are off by
+// ~1e-7; a real error is orders of magnitude larger.
+constexpr double kMaxQuaternionNormError = 1e-3;
 
 }  // namespace
 
@@ -63,6 +69,14 @@ std::optional<PoseMessage> decode_pose(std::span<const std::uint8_t> d, std::str
   }
   const Eigen::Quaterniond q(get_le<double>(d, kQuaternion), get_le<double>(d, kQuaternion + 8),
                              get_le<double>(d, kQuaternion + 16), get_le<double>(d, kQuaternion + 24));
+  // Our encoder writes a normalised quaternion; a norm far from 1 (or NaN) is a broken sender,
+  // and normalising a zero would make every element of the pose NaN.
+  const double norm = q.norm();
+  if (!(std::abs(norm - 1.0) <= kMaxQuaternionNormError)) {
+    error = fmt::format("pose datagram: quaternion (w {}, x {}, y {}, z {}) has norm {}, not 1", q.w(), q.x(), q.y(),
+                        q.z(), norm);
+    return std::nullopt;
+  }
   pose.T_world_lidar = Eigen::Isometry3d::Identity();
   pose.T_world_lidar.linear() = q.normalized().toRotationMatrix();
   pose.T_world_lidar.translation() = p;

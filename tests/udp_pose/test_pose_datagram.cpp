@@ -100,6 +100,26 @@ TEST(PoseDatagram, BadSizesAndHeadersNameTheProblem) {
   EXPECT_NE(error.find("label source 9"), std::string::npos) << error;
 }
 
+// A datagram with a valid CRC can still carry a quaternion that is no rotation (a zero or NaN
+// from a broken sender): normalising it gives NaN everywhere, so it is refused by name.
+TEST(PoseDatagram, NonUnitQuaternionIsRefused) {
+  PoseDatagram d;
+  encode_pose(PoseEstimate{}, 1, 2, d);
+  for (const double w : {0.0, 0.5, 2.0, std::numeric_limits<double>::quiet_NaN()}) {
+    auto bad = d;
+    put_le<double>(bad, 72, w);  // qw; x, y, z are 0 for the identity
+    seal_datagram(bad);
+    std::string error;
+    EXPECT_FALSE(decode_pose(bad, error)) << w;
+    EXPECT_NE(error.find("quaternion"), std::string::npos) << w << ": " << error;
+  }
+  auto slightly_off = d;
+  put_le<double>(slightly_off, 72, 1.0 + 1e-7);  // rounding of a sender in float: accepted
+  seal_datagram(slightly_off);
+  std::string error;
+  EXPECT_TRUE(decode_pose(slightly_off, error)) << error;
+}
+
 StatusReport sample_report() {
   StatusReport r;
   r.host_stamp_ns = 1'700'000'000'000'000'000;
