@@ -94,7 +94,10 @@ std::vector<IndexPair> rpe_pairs(const trajectory::Trajectory& poses, const RpeC
     if (config.delta != std::floor(config.delta)) {
       throw EvalError(fmt::format("RPE delta in frames must be an integer, got {}", config.delta));
     }
-    pairs = pairs_by_index(poses.size(), static_cast<std::size_t>(config.delta), config.all_pairs);
+    // No pair spans more frames than there are; a larger delta would not even fit size_t.
+    if (config.delta < static_cast<double>(poses.size())) {
+      pairs = pairs_by_index(poses.size(), static_cast<std::size_t>(config.delta), config.all_pairs);
+    }
   } else if (config.all_pairs) {
     pairs = all_pairs_by_path(poses, config.delta, config.delta * config.rel_delta_tol);
   } else {

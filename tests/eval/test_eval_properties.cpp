@@ -168,6 +168,15 @@ TEST(RpePairs, FollowEvoFilters) {
   EXPECT_THROW(rpe_pairs(poses, config), EvalError);
   config.delta = 0.0;
   EXPECT_THROW(rpe_pairs(poses, config), EvalError);
+  // A delta beyond size_t converted to 0 on x86 (undefined): consecutive pairs then looped
+  // forever (i += 0), allocating until the machine ran out of memory.
+  for (const bool all : {false, true}) {
+    config.all_pairs = all;
+    for (const double huge : {1e30, 1.8446744073709552e19, 1e6}) {
+      config.delta = huge;
+      EXPECT_THROW(rpe_pairs(poses, config), EvalError) << huge;
+    }
+  }
 }
 
 TEST(Association, ByTimeTakesTheNearestStampWithinTheLimit) {
