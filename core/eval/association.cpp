@@ -50,6 +50,17 @@ Association associate_by_time(const trajectory::Trajectory& ref, const trajector
   if (!ref.has_stamps || !est.has_stamps) {
     throw EvalError("association by time needs stamps in both trajectories (a KITTI pose file needs its times.txt)");
   }
+  // Bounded before the conversion to int64 ns (llround overflows beyond ~292 years, and the
+  // offset is negated below); a year is far beyond any clock offset between two recorders.
+  constexpr double kMaxSeconds = 365.0 * 86400.0;
+  if (!(std::abs(config.est_time_offset_s) <= kMaxSeconds)) {
+    throw EvalError(fmt::format("estimate time offset (--t-offset) {} s is not a number within +-{} s",
+                                config.est_time_offset_s, kMaxSeconds));
+  }
+  if (!(config.max_time_diff_s >= 0.0 && config.max_time_diff_s <= kMaxSeconds)) {
+    throw EvalError(fmt::format("largest time difference (--t-max-diff) {} s is not a number within 0..{} s",
+                                config.max_time_diff_s, kMaxSeconds));
+  }
   const auto offset_ns = static_cast<std::int64_t>(std::llround(config.est_time_offset_s * 1e9));
   const auto max_diff_ns = static_cast<std::int64_t>(std::llround(config.max_time_diff_s * 1e9));
   // Stamps are strictly increasing (the readers check), so the nearest one is found by bisection.

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -205,6 +206,27 @@ TEST(Association, ByTimeTakesTheNearestStampWithinTheLimit) {
   unstamped.has_stamps = false;
   EXPECT_THROW(associate_by_time(unstamped, est), EvalError);
   EXPECT_THROW(associate_by_index(ref, est), EvalError);  // 20 vs 5 poses
+}
+
+// Offsets and limits beyond int64 nanoseconds (llround overflows, then the negated offset does)
+// or NaN are refused by name instead of matching by chance.
+TEST(Association, ByTimeRefusesOffsetsAndLimitsOutOfRange) {
+  const Trajectory ref = drive(20, 1.0);
+  const Trajectory est = drive(10, 1.0);
+  for (const double bad : {1e300, -1e12, std::numeric_limits<double>::quiet_NaN()}) {
+    AssociationConfig offset;
+    offset.est_time_offset_s = bad;
+    AssociationConfig limit;
+    limit.max_time_diff_s = bad;
+    for (const auto& [config, name] : {std::pair{offset, "time offset"}, std::pair{limit, "time difference"}}) {
+      try {
+        (void)associate_by_time(ref, est, config);
+        ADD_FAILURE() << name << " " << bad << " accepted";
+      } catch (const EvalError& e) {
+        EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << bad << ": " << e.what();
+      }
+    }
+  }
 }
 
 TEST(Evaluation, RefusesTrajectoriesInDifferentFrames) {
