@@ -1,5 +1,5 @@
-// Two threads through SpscRing, hundreds of thousands of items (each ring of 2..64 slots wraps
-// thousands of times): nothing reordered, duplicated or torn, and every item that does not
+// Two threads through SpscRing, a million items (each ring of 2..1024 slots wraps
+// hundreds of times or more): nothing reordered, duplicated or torn, and every item that does not
 // arrive is counted. Labelled tsan: also runs under ThreadSanitizer. Sized to take seconds, also
 // on a loaded 2-core CI machine: the consumer yields when the ring is empty, so that a producer
 // sharing its core is not starved for a whole time slice per ring-full of items.
@@ -18,9 +18,9 @@ namespace saloam::ring {
 namespace {
 
 #if defined(__SANITIZE_THREAD__)
-constexpr std::uint64_t kItems = 50'000;  // TSan runs ~10x slower
+constexpr std::uint64_t kItems = 100'000;  // TSan runs ~10x slower
 #else
-constexpr std::uint64_t kItems = 300'000;
+constexpr std::uint64_t kItems = 1'000'000;
 #endif
 
 // An item large enough that a torn copy would show: every word derives from the sequence.
@@ -125,7 +125,9 @@ void expect_every_item_accounted(const Outcome& out, bool retried = false) {
 }
 
 TEST(SpscRingStress, LosslessWhenTheProducerRetries) {
-  const Outcome out = run(FullPolicy::kDropNewest, 64, /*retry=*/true, /*slow_every=*/0);
+  // 1024 slots: still ~300 wrap-arounds, and a producer that must wait for the consumer does
+  // so ~300 times rather than ~5000 (each wait can cost a time slice on a loaded machine).
+  const Outcome out = run(FullPolicy::kDropNewest, 1024, /*retry=*/true, /*slow_every=*/0);
   expect_every_item_accounted(out, /*retried=*/true);
   EXPECT_EQ(out.received_count, kItems);
   EXPECT_EQ(out.counters.pushed, kItems);
