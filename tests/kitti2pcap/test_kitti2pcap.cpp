@@ -149,6 +149,8 @@ TEST(Kitti2Pcap, RealSemanticKittiScansRoundTrip) {
   config.velodyne_dir = root / "velodyne";
   config.labels_dir = root / "labels";
   config.times_file = root / "times.txt";
+  config.poses_file = root / "poses.txt";
+  config.calib_file = root / "calib.txt";
   config.pcap = dir / "seq00.pcap";
   const ConvertReport report = convert(config);
   const ScanReport total = report.total();
@@ -164,10 +166,11 @@ TEST(Kitti2Pcap, RealSemanticKittiScansRoundTrip) {
   EXPECT_EQ(total.decoded, total.written);
   EXPECT_EQ(total.written, total.points);
   // The target: at least 99 % within 2 cm once deskewed with the fitted motion. Measured
-  // (BENCHMARK.md): 745 794 of 745 811 within 1 cm, worst 0.112 m (points at y = 0 on the floor).
+  // (BENCHMARK.md): 21 of 745 811 beyond 2 cm, worst 0.209 m (floor points at y = 0).
   EXPECT_GT(share_2cm, 0.9995);
   EXPECT_GT(share_5cm, 0.9997);
-  EXPECT_LT(total.worst_m, 0.15);
+  EXPECT_LE(total.points - total.within_2cm, 40u);
+  EXPECT_LT(total.worst_m, 0.25);
   // Not deskewed, the decoded points are where the sensor saw them: the compensation is
   // ~0.4 m at the seam.
   EXPECT_LT(static_cast<double>(total.raw_within_2cm) / static_cast<double>(total.points), 0.10);
@@ -175,6 +178,9 @@ TEST(Kitti2Pcap, RealSemanticKittiScansRoundTrip) {
   // The sweeps' motion: KITTI's compensation used ~8.3 m/s forward (0.83 m per 0.1 s sweep).
   for (const auto& scan : report.scans) {
     EXPECT_NEAR(scan.motion.T_start_end.translation().x(), 0.828, 0.01);
+    // The yaw from poses.txt, scaled as the translation: 0.118 deg per frame -> 0.114 per sweep.
+    const Eigen::Matrix3d R = scan.motion.T_start_end.rotation();
+    EXPECT_NEAR(std::atan2(R(1, 0), R(0, 0)) * 180.0 / M_PI, 0.114, 0.002);
     EXPECT_LT(scan.motion.rms_after_m, 0.001);
     EXPECT_GT(scan.motion.rms_before_m, 0.02);
   }

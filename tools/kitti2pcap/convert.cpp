@@ -81,6 +81,24 @@ void write_motion_file(const std::filesystem::path& path, const std::vector<Scan
   if (!out) throw std::invalid_argument(path.string() + ": cannot write");
 }
 
+// The poses' motion from each scan to the next (the previous step for the last scan), in the
+// LiDAR frame (P_lidar = Tr^-1 P_cam Tr).
+std::vector<Eigen::Isometry3d> pose_steps(const ConvertConfig& config, std::size_t count) {
+  if (config.calib_file.empty()) throw std::invalid_argument(config.poses_file.string() + ": needs a calib.txt with Tr");
+  const trajectory::Trajectory lidar = trajectory::to_frame(trajectory::read_kitti_poses(config.poses_file), trajectory::SensorFrame::kLidar,
+                                                            trajectory::read_kitti_calib(config.calib_file));
+  if (lidar.size() < config.first + count || lidar.size() < 2) {
+    throw std::invalid_argument(config.poses_file.string() + ": has " + std::to_string(lidar.size()) + " poses, need " +
+                                std::to_string(std::max<std::size_t>(config.first + count, 2)));
+  }
+  std::vector<Eigen::Isometry3d> steps;
+  for (std::size_t s = 0; s < count; ++s) {
+    const std::size_t i = std::min(config.first + s, lidar.size() - 2);
+    steps.push_back(lidar.poses[i].T_world_sensor.inverse() * lidar.poses[i + 1].T_world_sensor);
+  }
+  return steps;
+}
+
 }  // namespace
 
 ScanReport ConvertReport::total() const {
@@ -124,8 +142,21 @@ ConvertReport convert(const ConvertConfig& config) {
   }
   std::vector<Eigen::Isometry3d> motion(scans.size(), Eigen::Isometry3d::Identity());
   std::vector<LinedScan> raw = scans;
+  std::vector<Eigen::Isometry3d> steps;
   if (config.redistort) {
     report.motion_fit = fit_motion(scans, config.sweep, config.motion);
+    if (!config.poses_file.empty()) {
+      // The cones cannot see the yaw rate: take it from the poses, scaled as the fitted
+      // translation is to the poses' (KITTI compensated with its poses' velocity).
+      steps = pose_steps(config, scans.size());
+      MotionFitConfig with_yaw = config.motion;
+      for (std::size_t s = 0; s < scans.size(); ++s) {
+        const double scale = report.motion_fit.scans[s].T_start_end.translation().norm() / std::max(steps[s].translation().norm(), 1e-6);
+        const Eigen::Matrix3d R = steps[s].rotation();
+        with_yaw.yaw_rad_per_sweep.push_back(std::atan2(R(1, 0), R(0, 0)) * scale);
+      }
+      report.motion_fit = fit_motion(scans, config.sweep, with_yaw);
+    }
     for (std::size_t s = 0; s < scans.size(); ++s) {
       motion[s] = report.motion_fit.scans[s].T_start_end;
       raw[s] = redistort_scan(scans[s], motion[s], config.sweep, report.motion_fit.lasers);
@@ -240,6 +271,7 @@ ConvertReport convert(const ConvertConfig& config) {
     r.firings = p.firings.size();
     r.packets = p.firings.size() / per_packet;
     if (config.redistort) r.motion = report.motion_fit.scans[s];
+    if (!steps.empty()) r.pose_step_m = steps[s].translation().norm();
     std::vector<std::int64_t> slot_to_point(r.packets * 384, -1);
     for (std::size_t i = 0; i < p.point_slot.size(); ++i) {
       if (p.point_slot[i] >= 0) {

@@ -25,6 +25,8 @@ struct ConvertConfig {
   std::filesystem::path velodyne_dir;  ///< NNNNNN.bin
   std::filesystem::path labels_dir;    ///< NNNNNN.label (empty: no sidecar)
   std::filesystem::path times_file;    ///< KITTI times.txt (empty: 10 Hz)
+  std::filesystem::path poses_file;    ///< KITTI poses (cam0 frame) for the yaw rate the cones cannot see (empty: yaw 0)
+  std::filesystem::path calib_file;    ///< KITTI calib.txt (Tr) for poses_file (needed with it)
   std::size_t first = 0;               ///< first scan (index in name order)
   std::size_t count = 0;               ///< scans (0: all from first)
   std::filesystem::path pcap;          ///< output; <stem>.calib.yaml and <stem>.labels next to it
@@ -42,6 +44,7 @@ struct ScanReport {
   /// The same for the decoded points as they are, without deskewing (the size of the compensation).
   std::size_t raw_within_1cm = 0, raw_within_2cm = 0, raw_within_5cm = 0;
   double raw_worst_m = 0.0;
+  double pose_step_m = 0.0;           ///< the poses' translation from this scan to the next (0 without poses)
   double worst_fraction_error = 0.0;  ///< |decoded sweep fraction - the one the point was re-distorted at|
   ScanMotion motion;
   std::array<std::size_t, static_cast<std::size_t>(Unplaced::kCount)> unplaced{};

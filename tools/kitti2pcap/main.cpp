@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
                  "KITTI's reference time as a fraction of the sweep from the seam behind the car (default 0.5: facing forward, "
                  "which fits the data best)")
       ->check(CLI::Range(0.0, 1.0));
+  bool no_poses = false;
+  app.add_flag("--no-poses", no_poses, "do not take the sweeps' yaw from the sequence's poses.txt + calib.txt (yaw 0)");
   bool no_redistort = false;
   app.add_flag("--no-redistort", no_redistort,
                "write the points as KITTI compensated them (per-point times then mean nothing: replay with deskew off)");
@@ -49,6 +51,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (config.pcap.empty()) config.pcap = "kitti.pcap";
   config.redistort = !no_redistort;
+  if (!no_poses && std::filesystem::exists(sequence / "poses.txt") && std::filesystem::exists(sequence / "calib.txt")) {
+    config.poses_file = sequence / "poses.txt";
+    config.calib_file = sequence / "calib.txt";
+  }
   config.velodyne_dir = sequence / "velodyne";
   if (std::filesystem::is_directory(sequence / "labels")) config.labels_dir = sequence / "labels";
   if (std::filesystem::exists(sequence / "times.txt")) config.times_file = sequence / "times.txt";
@@ -66,8 +72,10 @@ int main(int argc, char** argv) {
       const Eigen::Vector3d t = s.motion.T_start_end.translation();
       const double angle_deg = Eigen::AngleAxisd(s.motion.T_start_end.rotation()).angle() * 180.0 / M_PI;
       if (s.name != "total") {
-        std::printf("  sweep motion %.3f %.3f %.3f m, %.3f deg; rms off the cones %.4f -> %.4f m", t.x(), t.y(), t.z(), angle_deg,
-                    s.motion.rms_before_m, s.motion.rms_after_m);
+        const Eigen::Matrix3d R = s.motion.T_start_end.rotation();
+        std::printf("  sweep motion %.3f %.3f %.3f m, %.3f deg (yaw %.3f deg%s); rms off the cones %.4f -> %.4f m", t.x(), t.y(), t.z(), angle_deg,
+                    std::atan2(R(1, 0), R(0, 0)) * 180.0 / M_PI, s.pose_step_m > 0 ? " from poses.txt" : ", not fitted", s.motion.rms_before_m,
+                    s.motion.rms_after_m);
       }
       std::printf("\n");
     };

@@ -138,7 +138,8 @@ MotionFit fit_motion(const std::vector<LinedScan>& scans, const SweepModel& mode
   CalibrationFit cones;
   cones.lasers.resize(kLasers);
   for (int k = 0; k < kLasers; ++k) fit_cone(front[static_cast<std::size_t>(k)], cones.lasers[static_cast<std::size_t>(k)]);
-  std::vector<std::array<double, 6>> motion(scans.size(), std::array<double, 6>{0, 0, config.yaw_rad_per_sweep, 0, 0, 0});
+  std::vector<std::array<double, 6>> motion(scans.size(), std::array<double, 6>{});
+  for (std::size_t s = 0; s < scans.size() && s < config.yaw_rad_per_sweep.size(); ++s) motion[s][2] = config.yaw_rad_per_sweep[s];
   std::vector<std::array<double, 2>> cone(kLasers);
   for (int k = 0; k < kLasers; ++k) {
     const LaserFit& l = cones.lasers[static_cast<std::size_t>(k)];

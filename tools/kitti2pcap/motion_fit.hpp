@@ -13,9 +13,8 @@
 // cone (z = rho tan V + vo / cos V), so that the re-distorted points lie on their cones.
 //
 // The yaw rate leaves every cone unchanged (a rotation about the axis only moves points along
-// their cone), so the cones cannot see it; by default it is taken from the scan-to-scan
-// motion (the yaw between consecutive scans' fitted poses is not available either), see
-// MotionFitConfig::yaw_rad_per_sweep.
+// their cones), so the fit cannot see it: it stays as given (MotionFitConfig::yaw_rad_per_sweep,
+// from KITTI's poses when the sequence has them, see convert.cpp).
 
 #include <vector>
 
@@ -43,7 +42,7 @@ struct MotionFitConfig {
   std::size_t subsample = 12;          ///< every n-th point of each scan enters the fit
   double loss_scale_m = 0.02;          ///< Cauchy loss scale on the distance from the cone, m
   int max_iterations = 60;             ///< Levenberg-Marquardt iterations
-  double yaw_rad_per_sweep = 0.0;      ///< yaw over a sweep when it is not fitted (the cones do not see it)
+  std::vector<double> yaw_rad_per_sweep;  ///< per scan, the yaw over its sweep, kept as given (empty: 0)
   double seed_fraction = 0.125;        ///< cones are seeded from points within this sweep fraction of the reference
 };
 
