@@ -104,11 +104,14 @@ TEST(Kitti2Pcap, MotionCompensatedScanGivesBackItsMotionAndPoints) {
     EXPECT_GT(scan.motion.rms_before_m, 0.005);
     EXPECT_LT(scan.motion.rms_after_m, 0.001);
   }
-  // Deskewed with that motion, the decoded points are the compensated ones (but for a few at
-  // the seam behind the sensor, where a point may have been fired at either end of the sweep).
-  EXPECT_EQ(total.decoded, total.points);
-  EXPECT_GE(total.within_1cm + 10, total.points);
-  EXPECT_LT(total.worst_m, 0.1);
+  // Deskewed with that motion, the decoded points are the compensated ones. Next to the seam
+  // behind the sensor a few points cannot be written: compensated as fired at one end of the
+  // sweep, their laser (rotational correction) fires them at the other; they are counted.
+  const std::size_t seam = total.unplaced[static_cast<std::size_t>(Unplaced::kSeam)];
+  EXPECT_EQ(total.decoded + seam, total.points);
+  EXPECT_LT(seam, total.points / 2000);
+  EXPECT_EQ(total.within_1cm, total.decoded);
+  EXPECT_LT(total.worst_m, 0.01);
   EXPECT_LT(total.worst_fraction_error, 1e-6);
   // As decoded they are not: the compensation is up to ~0.4 m.
   EXPECT_GT(total.raw_worst_m, 0.3);
@@ -164,13 +167,15 @@ TEST(Kitti2Pcap, RealSemanticKittiScansRoundTrip) {
   for (std::size_t n : total.unplaced) unplaced += n;
   EXPECT_EQ(total.written + unplaced, total.points);
   EXPECT_EQ(total.decoded, total.written);
-  EXPECT_EQ(total.written, total.points);
+  EXPECT_EQ(total.written + total.unplaced[static_cast<std::size_t>(Unplaced::kSeam)], total.points);
   // The target: at least 99 % within 2 cm once deskewed with the fitted motion. Measured
-  // (BENCHMARK.md): 21 of 745 811 beyond 2 cm, worst 0.209 m (floor points at y = 0).
+  // (BENCHMARK.md): 99.993 % of all points (49 not placed at the seam, 5 decoded beyond 2 cm:
+  // floor points at y = 0), worst 0.079 m.
   EXPECT_GT(share_2cm, 0.9995);
-  EXPECT_GT(share_5cm, 0.9997);
-  EXPECT_LE(total.points - total.within_2cm, 40u);
-  EXPECT_LT(total.worst_m, 0.25);
+  EXPECT_GT(share_5cm, 0.9995);
+  EXPECT_LE(total.decoded - total.within_2cm, 10u);
+  EXPECT_LT(total.worst_m, 0.1);
+  EXPECT_LE(total.unplaced[static_cast<std::size_t>(Unplaced::kSeam)], 100u);
   // Not deskewed, the decoded points are where the sensor saw them: the compensation is
   // ~0.4 m at the seam.
   EXPECT_LT(static_cast<double>(total.raw_within_2cm) / static_cast<double>(total.points), 0.10);
@@ -184,7 +189,7 @@ TEST(Kitti2Pcap, RealSemanticKittiScansRoundTrip) {
     EXPECT_LT(scan.motion.rms_after_m, 0.001);
     EXPECT_GT(scan.motion.rms_before_m, 0.02);
   }
-  EXPECT_EQ(total.unplaced[0] + total.unplaced[1] + total.unplaced[2], 0u);
+  EXPECT_EQ(total.unplaced[0] + total.unplaced[1] + total.unplaced[2], 0u);  // range, residual, extra line
   // The sidecar carries SemanticKITTI's labels for the written points, class by class.
   sim::LabelSidecarReader sidecar(report.sidecar);
   for (std::size_t s = 0; s < 6; ++s) {

@@ -162,7 +162,15 @@ ConvertReport convert(const ConvertConfig& config) {
       raw[s] = redistort_scan(scans[s], motion[s], config.sweep, report.motion_fit.lasers);
     }
   }
-  const CalibrationFit fit = fit_calibration(raw);
+  CalibrationFit fit = fit_calibration(raw);
+  if (config.redistort) {
+    // Again with the lasers' rotational corrections, which decide at which end of the sweep
+    // a point next to the seam is fired; the calibration refitted to the result.
+    std::vector<LaserFit> cones = report.motion_fit.lasers;
+    for (std::size_t k = 0; k < cones.size(); ++k) cones[k].rot_correction_rad = fit.lasers[k].rot_correction_rad;
+    for (std::size_t s = 0; s < scans.size(); ++s) raw[s] = redistort_scan(scans[s], motion[s], config.sweep, cones);
+    fit = fit_calibration(raw);
+  }
   report.firing_step_deg = fit.firing_step_deg;
   report.lasers = fit.lasers;
   report.calibration = sibling(config.pcap, ".calib.yaml");
@@ -188,33 +196,51 @@ ConvertReport convert(const ConvertConfig& config) {
   std::vector<std::vector<std::int64_t>> stamps(scans.size());
   std::vector<std::vector<double>> fraction(scans.size());
   std::int64_t last_stamp_ns = config.start_device_ns - 1'000'000;
+  packed.resize(scans.size());
   for (std::size_t s = 0; s < scans.size(); ++s) {
-    packed.push_back(packer.pack(raw[s]));
-    PackedScan& p = packed.back();
-    const std::size_t packets = p.firings.size() / per_packet;
-    const double interval_ns = 1e9 * (s + 1 < scans.size() ? times[s + 1] - times[s] : 0.1);
-    for (std::size_t k = 0; k < packets; ++k) {
-      const double key = std::fmod(p.firings[k * per_packet].azimuth_cdeg + 36000.0 - config.packer.cut_azimuth_cdeg, 36000.0);
-      const auto ns = config.start_device_ns + static_cast<std::int64_t>(times[s] * 1e9 + key / 36000.0 * interval_ns);
-      last_stamp_ns = std::max(ns / 1000 * 1000, last_stamp_ns + 1000);
-      stamps[s].push_back(last_stamp_ns);
+    // Twice: the second packing starts from the points as re-distorted at the first one's
+    // firing times, so that a point's firing agrees with its time (at the seam, where a point
+    // may belong to either end of the sweep, the first guess can be the wrong end).
+    // A point whose firing time puts it off its laser's cone (next to the seam, where its
+    // laser fires it at the other end of the sweep than KITTI assumed) is left out.
+    const std::int64_t stamp_before_ns = last_stamp_ns;
+    std::vector<std::uint8_t> seam(scans[s].points.size(), 0);
+    for (int round = 0; round < (config.redistort ? 2 : 1); ++round) {
+      last_stamp_ns = stamp_before_ns;
+      stamps[s].clear();
+      packed[s] = packer.pack(raw[s], seam);
+      PackedScan& p = packed[s];
+      const std::size_t packets = p.firings.size() / per_packet;
+      const double interval_ns = 1e9 * (s + 1 < scans.size() ? times[s + 1] - times[s] : 0.1);
+      for (std::size_t k = 0; k < packets; ++k) {
+        const double key = std::fmod(p.firings[k * per_packet].azimuth_cdeg + 36000.0 - config.packer.cut_azimuth_cdeg, 36000.0);
+        const auto ns = config.start_device_ns + static_cast<std::int64_t>(times[s] * 1e9 + key / 36000.0 * interval_ns);
+        last_stamp_ns = std::max(ns / 1000 * 1000, last_stamp_ns + 1000);
+        stamps[s].push_back(last_stamp_ns);
+      }
+      const double duration_ns = static_cast<double>(stamps[s].back() - stamps[s].front()) +
+                                 static_cast<double>(schedule.firing_period_ns() * (per_packet - 1));
+      fraction[s].assign(p.point_slot.size(), 0.0);
+      for (std::size_t i = 0; i < p.point_slot.size(); ++i) {
+        if (p.point_slot[i] < 0) continue;
+        const auto slot = static_cast<std::size_t>(p.point_slot[i]);
+        const auto offset_ns = static_cast<double>(stamps[s][slot / 384] - stamps[s].front()) +
+                               static_cast<double>(schedule.channel(static_cast<int>(slot % 384 / 32), static_cast<int>(slot % 32)).time_offset_ns);
+        fraction[s][i] = duration_ns > 0.0 ? offset_ns / duration_ns : 1.0;
+        const auto& q = scans[s].points[i];
+        const Eigen::Vector3d r = redistort(motion[s], s_ref, Eigen::Vector3d(q.x_m, q.y_m, q.z_m), fraction[s][i]);
+        auto& settled = raw[s].points[i];
+        const LaserFit& laser = fit.lasers[scans[s].line[i]];
+        if (std::abs(cone_distance_m(r, laser)) > std::abs(cone_distance_m({settled.x_m, settled.y_m, settled.z_m}, laser)) + 0.01) {
+          seam[i] = 1;
+          continue;
+        }
+        raw[s].points[i].x_m = static_cast<float>(r.x());
+        raw[s].points[i].y_m = static_cast<float>(r.y());
+        raw[s].points[i].z_m = static_cast<float>(r.z());
+      }
     }
-    const double duration_ns = static_cast<double>(stamps[s].back() - stamps[s].front()) +
-                               static_cast<double>(schedule.firing_period_ns() * (per_packet - 1));
-    fraction[s].assign(p.point_slot.size(), 0.0);
-    for (std::size_t i = 0; i < p.point_slot.size(); ++i) {
-      if (p.point_slot[i] < 0) continue;
-      const auto slot = static_cast<std::size_t>(p.point_slot[i]);
-      const auto offset_ns = static_cast<double>(stamps[s][slot / 384] - stamps[s].front()) +
-                             static_cast<double>(schedule.channel(static_cast<int>(slot % 384 / 32), static_cast<int>(slot % 32)).time_offset_ns);
-      fraction[s][i] = duration_ns > 0.0 ? offset_ns / duration_ns : 1.0;
-      const auto& q = scans[s].points[i];
-      const Eigen::Vector3d r = redistort(motion[s], s_ref, Eigen::Vector3d(q.x_m, q.y_m, q.z_m), fraction[s][i]);
-      raw[s].points[i].x_m = static_cast<float>(r.x());
-      raw[s].points[i].y_m = static_cast<float>(r.y());
-      raw[s].points[i].z_m = static_cast<float>(r.z());
-    }
-    if (config.redistort) packer.rewrite(raw[s], p);
+    if (config.redistort) packer.rewrite(raw[s], packed[s]);
   }
 
   // 3. The pcap, decoded again as it is written.

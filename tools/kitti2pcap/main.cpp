@@ -63,9 +63,9 @@ int main(int argc, char** argv) {
     auto pct = [](std::size_t n, std::size_t of) { return of ? 100.0 * static_cast<double>(n) / static_cast<double>(of) : 0.0; };
     auto line = [&](const ScanReport& s) {
       std::printf("%-12s %7zu points %7zu decoded  within 1/2/5 cm: %7.3f %7.3f %7.3f %% of decoded (%7.3f %% of all within 2 cm; %zu beyond)  worst %.3f m  "
-                  "not placed: %zu range, %zu residual, %zu extra line  %zu packets%s\n",
+                  "not placed: %zu range, %zu residual, %zu extra line, %zu seam  %zu packets%s\n",
                   s.name.c_str(), s.points, s.decoded, pct(s.within_1cm, s.decoded), pct(s.within_2cm, s.decoded),
-                  pct(s.within_5cm, s.decoded), pct(s.within_2cm, s.points), s.points - s.within_2cm, s.worst_m, s.unplaced[0], s.unplaced[1], s.unplaced[2],
+                  pct(s.within_5cm, s.decoded), pct(s.within_2cm, s.points), s.points - s.within_2cm, s.worst_m, s.unplaced[0], s.unplaced[1], s.unplaced[2], s.unplaced[3],
                   s.packets, s.labelled ? "  labelled" : "");
       std::printf("%-12s as decoded, not deskewed: within 1/2/5 cm %7.3f %7.3f %7.3f %%  worst %.3f m", "", pct(s.raw_within_1cm, s.decoded),
                   pct(s.raw_within_2cm, s.decoded), pct(s.raw_within_5cm, s.decoded), s.raw_worst_m);

@@ -29,9 +29,13 @@ struct SweepModel {
   double ref_fraction = 0.5;            ///< KITTI's reference time as a sweep fraction (0.5: facing forward)
   double start_azimuth_deg = 180.0;     ///< where the sweep begins (behind the car), Velodyne azimuth (clockwise)
   bool clockwise = true;                ///< the sensor's turning direction seen from above
-  /// Sweep fraction 0..1 of a point from its horizontal angle.
-  double fraction(double x_m, double y_m) const;
+  /// Sweep fraction 0..1 of a point from its horizontal angle and its laser's rotational
+  /// correction (the encoder azimuth that fires it is rot - angle).
+  double fraction(double x_m, double y_m, double rot_correction_rad = 0.0) const;
 };
+
+/// Signed distance of a point from a laser's cone, m.
+double cone_distance_m(const Eigen::Vector3d& p, const LaserFit& laser);
 
 /// p_raw = T(s)^-1 T(s_ref) p_ref.
 Eigen::Vector3d redistort(const Eigen::Isometry3d& T_start_end, double s_ref, const Eigen::Vector3d& p_ref, double s);
@@ -66,7 +70,7 @@ MotionFit fit_motion(const std::vector<LinedScan>& scans, const SweepModel& mode
 /// The scan with every point re-distorted at the sweep fraction of its own re-distorted
 /// azimuth (a fixed point: the compensation turns points near the sensor by degrees). Near the
 /// seam a point may be taken as fired at the sweep's start or end: the one that puts it on
-/// its laser's cone wins.
+/// its laser's cone wins. The cones' rotational corrections enter the sweep fraction.
 LinedScan redistort_scan(const LinedScan& scan, const Eigen::Isometry3d& T_start_end, const SweepModel& model,
                          const std::vector<LaserFit>& cones);
 

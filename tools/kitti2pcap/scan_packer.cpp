@@ -12,6 +12,7 @@ const char* to_string(Unplaced reason) {
     case Unplaced::kRange: return "range outside the encoder's span";
     case Unplaced::kResidual: return "too far from its laser's beam";
     case Unplaced::kExtraLine: return "beyond the 64th laser line";
+    case Unplaced::kSeam: return "at the seam, fired at the other end of the sweep than its laser allows";
     default: return "?";
   }
 }
@@ -20,7 +21,7 @@ ScanPacker::ScanPacker(const velodyne::SensorGeometry& geometry, const velodyne:
                        const PackerConfig& config)
     : geometry_(geometry), schedule_(schedule), beams_(geometry), config_(config) {}
 
-PackedScan ScanPacker::pack(const LinedScan& scan) const {
+PackedScan ScanPacker::pack(const LinedScan& scan, const std::vector<std::uint8_t>& seam) const {
   PackedScan out;
   const std::size_t n = scan.points.size();
   out.point_slot.assign(n, -1);
@@ -33,6 +34,10 @@ PackedScan ScanPacker::pack(const LinedScan& scan) const {
   for (std::size_t i = 0; i < n; ++i) {
     if (scan.line[i] >= 64) {
       ++out.unplaced[static_cast<std::size_t>(Unplaced::kExtraLine)];
+      continue;
+    }
+    if (i < seam.size() && seam[i]) {
+      ++out.unplaced[static_cast<std::size_t>(Unplaced::kSeam)];
       continue;
     }
     const auto& p = scan.points[i];
@@ -108,7 +113,13 @@ void ScanPacker::rewrite(const LinedScan& scan, PackedScan& packed) const {
   for (std::size_t i = 0; i < packed.point_firing.size(); ++i) {
     if (packed.point_firing[i] < 0) continue;
     const auto f = static_cast<std::size_t>(packed.point_firing[i]);
-    if (!write(scan, i, f, packed)) {
+    const double before_m = packed.residual_m[i];
+    bool placed = write(scan, i, f, packed);
+    if (placed && packed.residual_m[i] > before_m + config_.max_rewrite_growth_m) {
+      ++packed.unplaced[static_cast<std::size_t>(Unplaced::kSeam)];
+      placed = false;
+    }
+    if (!placed) {
       const int laser = scan.line[i];
       packed.firings[f].blocks[laser < 32 ? 0u : 1u][static_cast<std::size_t>(laser % 32)] = {};
       packed.point_slot[i] = -1;

@@ -18,7 +18,7 @@
 namespace saloam::kitti2pcap {
 
 /// Why a point was not written.
-enum class Unplaced : std::uint8_t { kRange, kResidual, kExtraLine, kCount };
+enum class Unplaced : std::uint8_t { kRange, kResidual, kExtraLine, kSeam, kCount };
 const char* to_string(Unplaced reason);
 
 struct PackerConfig {
@@ -26,6 +26,7 @@ struct PackerConfig {
   double max_angle_error_m = 0.002;  ///< a point may share a firing if its azimuth moves it by less
   std::uint16_t cut_azimuth_cdeg = 18000;
   float min_range_m = 0.9F;       ///< the decoder's minimum range
+  double max_rewrite_growth_m = 0.01;  ///< rewrite: a point moved farther off its beam than this is taken out (kSeam)
 };
 
 /// Where one written point is: packet within the scan, block, channel.
@@ -45,10 +46,13 @@ struct PackedScan {
 class ScanPacker {
  public:
   ScanPacker(const velodyne::SensorGeometry& geometry, const velodyne::FiringSchedule& schedule, const PackerConfig& config);
-  PackedScan pack(const LinedScan& scan) const;
+  /// `seam`: per point, non-zero to leave it out (counted as kSeam); empty: none.
+  PackedScan pack(const LinedScan& scan, const std::vector<std::uint8_t>& seam = {}) const;
   /// Writes the points again into the slots `pack` gave them (the same firings and azimuths),
-  /// from their final positions (`scan`: the same points, moved by less than a millimetre or
-  /// so); a point that no longer fits its laser's beam or range is taken out and counted.
+  /// from their final positions (`scan`: the same points, moved by a millimetre or so); a
+  /// point that no longer fits its laser's beam or range is taken out and counted, and so is
+  /// one that moved off its beam by more than `max_rewrite_growth_m` (kSeam: next to the seam,
+  /// a point KITTI took as fired at one end of the sweep that its laser can only fire at the other).
   void rewrite(const LinedScan& scan, PackedScan& packed) const;
 
  private:
