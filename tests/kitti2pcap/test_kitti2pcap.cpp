@@ -77,10 +77,11 @@ TEST(Kitti2Pcap, PointsOnLaserConesComeBackWithinMillimetres) {
   for (const auto& scan : report.scans) EXPECT_LT(scan.motion.T_start_end.translation().norm(), 1e-3);
 }
 
-Eigen::Isometry3d known_motion() {
+Eigen::Isometry3d known_motion(double scale = 1.0) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // ~8 m/s forward, a little sideways and up; roll and pitch
-  T.linear() = (Eigen::AngleAxisd(0.0006, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(-0.0011, Eigen::Vector3d::UnitY())).toRotationMatrix();
-  T.translation() = Eigen::Vector3d(0.83, 0.05, 0.02);
+  T.linear() = (Eigen::AngleAxisd(0.0006 * scale, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(-0.0011 * scale, Eigen::Vector3d::UnitY()))
+                   .toRotationMatrix();
+  T.translation() = scale * Eigen::Vector3d(0.83, 0.05, 0.02);
   return T;
 }
 
@@ -99,8 +100,8 @@ TEST(Kitti2Pcap, MotionCompensatedScanGivesBackItsMotionAndPoints) {
   const ScanReport total = report.total();
   ASSERT_EQ(report.scans.size(), 2u);
   for (const auto& scan : report.scans) {
-    EXPECT_LT((scan.motion.T_start_end.translation() - motion.translation()).norm(), 0.01) << scan.motion.T_start_end.translation().transpose();
-    EXPECT_LT(Eigen::AngleAxisd(scan.motion.T_start_end.rotation().transpose() * motion.rotation()).angle(), 1e-4);
+    EXPECT_LT((scan.motion.T_start_end.translation() - motion.translation()).norm(), 0.002) << scan.motion.T_start_end.translation().transpose();
+    EXPECT_LT(Eigen::AngleAxisd(scan.motion.T_start_end.rotation().transpose() * motion.rotation()).angle(), 3e-5);
     EXPECT_GT(scan.motion.rms_before_m, 0.005);
     EXPECT_LT(scan.motion.rms_after_m, 0.001);
   }
@@ -124,6 +125,25 @@ TEST(Kitti2Pcap, MotionCompensatedScanGivesBackItsMotionAndPoints) {
   EXPECT_EQ(lines, 2);
 }
 
+TEST(Kitti2Pcap, NoRedistortWritesThePointsAsCompensated) {
+  const auto dir = temp_dir("compensated");
+  // (A slow sweep: at full speed the compensated floor fits no cone, and the calibration is refused.)
+  kitti::write_velodyne_bin(dir / "velodyne" / "000000.bin", synthetic_scan(0, known_motion(0.2)));
+  ConvertConfig config;
+  config.velodyne_dir = dir / "velodyne";
+  config.pcap = dir / "compensated.pcap";
+  config.redistort = false;
+  const ConvertReport report = convert(config);
+  const ScanReport total = report.total();
+  // No motion is applied either way, so decoded and deskewed are the same, and the
+  // compensated points leave their cones: some cannot share firings or are placed off.
+  EXPECT_TRUE(report.motion_fit.scans.empty());
+  EXPECT_EQ(total.raw_within_2cm, total.within_2cm);
+  EXPECT_DOUBLE_EQ(total.raw_worst_m, total.worst_m);
+  EXPECT_TRUE(report.scans[0].motion.T_start_end.isApprox(Eigen::Isometry3d::Identity()));
+  EXPECT_LT(total.within_1cm, total.decoded);
+}
+
 TEST(Kitti2Pcap, RefusesWhatIsNotAKittiScan) {
   const auto dir = temp_dir("bad");
   ConvertConfig config;
@@ -141,6 +161,36 @@ TEST(Kitti2Pcap, RefusesWhatIsNotAKittiScan) {
     FAIL() << "a one-line scan was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("64"), std::string::npos) << e.what();
+  }
+  // A truncated .bin is refused, naming the file.
+  {
+    std::ofstream out(dir / "velodyne" / "000000.bin", std::ios::binary | std::ios::trunc);
+    out << "seventeen bytes!!";
+  }
+  try {
+    convert(config);
+    FAIL() << "a truncated scan was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("000000.bin"), std::string::npos) << e.what();
+  }
+  // Poses without the calibration that puts them in the LiDAR frame, and too few stamps.
+  kitti::write_velodyne_bin(dir / "velodyne" / "000000.bin", synthetic_scan(0));
+  kitti::write_velodyne_bin(dir / "velodyne" / "000001.bin", synthetic_scan(1));
+  {
+    std::ofstream poses(dir / "poses.txt");
+    poses << "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 0 0 1 0 0 0 0 1 0.8\n";
+    std::ofstream times(dir / "times.txt");
+    times << "0.0\n";
+  }
+  config.poses_file = dir / "poses.txt";
+  EXPECT_THROW(convert(config), std::invalid_argument);
+  config.poses_file.clear();
+  config.times_file = dir / "times.txt";
+  try {
+    convert(config);
+    FAIL() << "a times.txt with one stamp for two scans was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("times.txt"), std::string::npos) << e.what();
   }
 }
 
