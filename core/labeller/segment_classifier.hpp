@@ -23,6 +23,7 @@ struct ClassifierConfig {
   float car_min_length_m = 1.5F;         ///< a partly seen car is still longer than this
   float car_max_length_m = 6.0F;
   float car_max_width_m = 2.8F;
+  float car_min_width_m = 0.2F;          ///< even a car's side bulges this much; a fence is thinner
   float car_min_top_m = 0.8F;            ///< highest point above the ground
   float car_max_top_m = 2.1F;
   float truck_max_length_m = 14.0F;
@@ -30,7 +31,7 @@ struct ClassifierConfig {
   float truck_min_top_m = 2.5F;
   float truck_max_top_m = 4.2F;
   float vehicle_max_foot_m = 0.7F;       ///< lowest point above the ground
-  float vehicle_max_rough_fraction = 0.45F;  ///< more rough points than this: foliage
+  float vehicle_max_rough_fraction = 0.3F;  ///< more rough points than this: foliage
   // Person: upright, small footprint.
   float person_max_extent_m = 1.2F;
   float person_min_top_m = 1.0F;
@@ -41,6 +42,7 @@ struct ClassifierConfig {
   float building_min_extent_m = 3.0F;    ///< horizontal length of a wall ...
   float building_min_top_m = 2.5F;       ///< ... or its height
   float building_max_normal_z = 0.4F;    ///< |normal.z| of a vertical surface
+  float corner_min_span_m = 2.5F;        ///< or this tall (height_max - height_min) and more smooth than rough
   float fence_max_top_m = 2.0F;
   float fence_max_width_m = 0.6F;
   float fence_max_smooth_fraction = 0.3F;  ///< a fence (mesh, slats) is not a smooth panel

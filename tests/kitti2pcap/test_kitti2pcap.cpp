@@ -77,10 +77,11 @@ TEST(Kitti2Pcap, PointsOnLaserConesComeBackWithinMillimetres) {
   for (const auto& scan : report.scans) EXPECT_LT(scan.motion.T_start_end.translation().norm(), 1e-3);
 }
 
-Eigen::Isometry3d known_motion() {
+Eigen::Isometry3d known_motion(double scale = 1.0) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // ~8 m/s forward, a little sideways and up; roll and pitch
-  T.linear() = (Eigen::AngleAxisd(0.0006, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(-0.0011, Eigen::Vector3d::UnitY())).toRotationMatrix();
-  T.translation() = Eigen::Vector3d(0.83, 0.05, 0.02);
+  T.linear() = (Eigen::AngleAxisd(0.0006 * scale, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(-0.0011 * scale, Eigen::Vector3d::UnitY()))
+                   .toRotationMatrix();
+  T.translation() = scale * Eigen::Vector3d(0.83, 0.05, 0.02);
   return T;
 }
 
@@ -99,16 +100,19 @@ TEST(Kitti2Pcap, MotionCompensatedScanGivesBackItsMotionAndPoints) {
   const ScanReport total = report.total();
   ASSERT_EQ(report.scans.size(), 2u);
   for (const auto& scan : report.scans) {
-    EXPECT_LT((scan.motion.T_start_end.translation() - motion.translation()).norm(), 0.01) << scan.motion.T_start_end.translation().transpose();
-    EXPECT_LT(Eigen::AngleAxisd(scan.motion.T_start_end.rotation().transpose() * motion.rotation()).angle(), 1e-4);
+    EXPECT_LT((scan.motion.T_start_end.translation() - motion.translation()).norm(), 0.002) << scan.motion.T_start_end.translation().transpose();
+    EXPECT_LT(Eigen::AngleAxisd(scan.motion.T_start_end.rotation().transpose() * motion.rotation()).angle(), 3e-5);
     EXPECT_GT(scan.motion.rms_before_m, 0.005);
     EXPECT_LT(scan.motion.rms_after_m, 0.001);
   }
-  // Deskewed with that motion, the decoded points are the compensated ones (but for a few at
-  // the seam behind the sensor, where a point may have been fired at either end of the sweep).
-  EXPECT_EQ(total.decoded, total.points);
-  EXPECT_GE(total.within_1cm + 10, total.points);
-  EXPECT_LT(total.worst_m, 0.1);
+  // Deskewed with that motion, the decoded points are the compensated ones. Next to the seam
+  // behind the sensor a few points cannot be written: compensated as fired at one end of the
+  // sweep, their laser (rotational correction) fires them at the other; they are counted.
+  const std::size_t seam = total.unplaced[static_cast<std::size_t>(Unplaced::kSeam)];
+  EXPECT_EQ(total.decoded + seam, total.points);
+  EXPECT_LT(seam, total.points / 2000);
+  EXPECT_EQ(total.within_1cm, total.decoded);
+  EXPECT_LT(total.worst_m, 0.01);
   EXPECT_LT(total.worst_fraction_error, 1e-6);
   // As decoded they are not: the compensation is up to ~0.4 m.
   EXPECT_GT(total.raw_worst_m, 0.3);
@@ -119,6 +123,25 @@ TEST(Kitti2Pcap, MotionCompensatedScanGivesBackItsMotionAndPoints) {
   int lines = 0;
   while (std::getline(in, line)) lines += !line.empty() && line[0] != '#';
   EXPECT_EQ(lines, 2);
+}
+
+TEST(Kitti2Pcap, NoRedistortWritesThePointsAsCompensated) {
+  const auto dir = temp_dir("compensated");
+  // (A slow sweep: at full speed the compensated floor fits no cone, and the calibration is refused.)
+  kitti::write_velodyne_bin(dir / "velodyne" / "000000.bin", synthetic_scan(0, known_motion(0.2)));
+  ConvertConfig config;
+  config.velodyne_dir = dir / "velodyne";
+  config.pcap = dir / "compensated.pcap";
+  config.redistort = false;
+  const ConvertReport report = convert(config);
+  const ScanReport total = report.total();
+  // No motion is applied either way, so decoded and deskewed are the same, and the
+  // compensated points leave their cones: some cannot share firings or are placed off.
+  EXPECT_TRUE(report.motion_fit.scans.empty());
+  EXPECT_EQ(total.raw_within_2cm, total.within_2cm);
+  EXPECT_DOUBLE_EQ(total.raw_worst_m, total.worst_m);
+  EXPECT_TRUE(report.scans[0].motion.T_start_end.isApprox(Eigen::Isometry3d::Identity()));
+  EXPECT_LT(total.within_1cm, total.decoded);
 }
 
 TEST(Kitti2Pcap, RefusesWhatIsNotAKittiScan) {
@@ -139,6 +162,36 @@ TEST(Kitti2Pcap, RefusesWhatIsNotAKittiScan) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("64"), std::string::npos) << e.what();
   }
+  // A truncated .bin is refused, naming the file.
+  {
+    std::ofstream out(dir / "velodyne" / "000000.bin", std::ios::binary | std::ios::trunc);
+    out << "seventeen bytes!!";
+  }
+  try {
+    convert(config);
+    FAIL() << "a truncated scan was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("000000.bin"), std::string::npos) << e.what();
+  }
+  // Poses without the calibration that puts them in the LiDAR frame, and too few stamps.
+  kitti::write_velodyne_bin(dir / "velodyne" / "000000.bin", synthetic_scan(0));
+  kitti::write_velodyne_bin(dir / "velodyne" / "000001.bin", synthetic_scan(1));
+  {
+    std::ofstream poses(dir / "poses.txt");
+    poses << "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 0 0 1 0 0 0 0 1 0.8\n";
+    std::ofstream times(dir / "times.txt");
+    times << "0.0\n";
+  }
+  config.poses_file = dir / "poses.txt";
+  EXPECT_THROW(convert(config), std::invalid_argument);
+  config.poses_file.clear();
+  config.times_file = dir / "times.txt";
+  try {
+    convert(config);
+    FAIL() << "a times.txt with one stamp for two scans was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("times.txt"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Kitti2Pcap, RealSemanticKittiScansRoundTrip) {
@@ -149,6 +202,8 @@ TEST(Kitti2Pcap, RealSemanticKittiScansRoundTrip) {
   config.velodyne_dir = root / "velodyne";
   config.labels_dir = root / "labels";
   config.times_file = root / "times.txt";
+  config.poses_file = root / "poses.txt";
+  config.calib_file = root / "calib.txt";
   config.pcap = dir / "seq00.pcap";
   const ConvertReport report = convert(config);
   const ScanReport total = report.total();
@@ -162,12 +217,15 @@ TEST(Kitti2Pcap, RealSemanticKittiScansRoundTrip) {
   for (std::size_t n : total.unplaced) unplaced += n;
   EXPECT_EQ(total.written + unplaced, total.points);
   EXPECT_EQ(total.decoded, total.written);
-  EXPECT_EQ(total.written, total.points);
+  EXPECT_EQ(total.written + total.unplaced[static_cast<std::size_t>(Unplaced::kSeam)], total.points);
   // The target: at least 99 % within 2 cm once deskewed with the fitted motion. Measured
-  // (BENCHMARK.md): 745 794 of 745 811 within 1 cm, worst 0.112 m (points at y = 0 on the floor).
+  // (BENCHMARK.md): 99.993 % of all points (49 not placed at the seam, 5 decoded beyond 2 cm:
+  // floor points at y = 0), worst 0.079 m.
   EXPECT_GT(share_2cm, 0.9995);
-  EXPECT_GT(share_5cm, 0.9997);
-  EXPECT_LT(total.worst_m, 0.15);
+  EXPECT_GT(share_5cm, 0.9995);
+  EXPECT_LE(total.decoded - total.within_2cm, 10u);
+  EXPECT_LT(total.worst_m, 0.1);
+  EXPECT_LE(total.unplaced[static_cast<std::size_t>(Unplaced::kSeam)], 100u);
   // Not deskewed, the decoded points are where the sensor saw them: the compensation is
   // ~0.4 m at the seam.
   EXPECT_LT(static_cast<double>(total.raw_within_2cm) / static_cast<double>(total.points), 0.10);
@@ -175,10 +233,13 @@ TEST(Kitti2Pcap, RealSemanticKittiScansRoundTrip) {
   // The sweeps' motion: KITTI's compensation used ~8.3 m/s forward (0.83 m per 0.1 s sweep).
   for (const auto& scan : report.scans) {
     EXPECT_NEAR(scan.motion.T_start_end.translation().x(), 0.828, 0.01);
+    // The yaw from poses.txt, scaled as the translation: 0.118 deg per frame -> 0.114 per sweep.
+    const Eigen::Matrix3d R = scan.motion.T_start_end.rotation();
+    EXPECT_NEAR(std::atan2(R(1, 0), R(0, 0)) * 180.0 / M_PI, 0.114, 0.002);
     EXPECT_LT(scan.motion.rms_after_m, 0.001);
     EXPECT_GT(scan.motion.rms_before_m, 0.02);
   }
-  EXPECT_EQ(total.unplaced[0] + total.unplaced[1] + total.unplaced[2], 0u);
+  EXPECT_EQ(total.unplaced[0] + total.unplaced[1] + total.unplaced[2], 0u);  // range, residual, extra line
   // The sidecar carries SemanticKITTI's labels for the written points, class by class.
   sim::LabelSidecarReader sidecar(report.sidecar);
   for (std::size_t s = 0; s < 6; ++s) {
