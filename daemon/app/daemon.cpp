@@ -371,8 +371,11 @@ void Daemon::log_run_latency() const {
   status::LatencySnapshot odometry;
   latency.odometry.snapshot(odometry);
   if (odometry.total() != 0) {
-    spdlog::info("odometry thread per scan (wall time, core/pipeline's timings): p50 {:.2f} ms p99 {:.2f} ms max {:.2f} ms",
-                 odometry.quantile_us(0.5) * 1e-3, odometry.quantile_us(0.99) * 1e-3, odometry.quantile_us(1.0) * 1e-3);
+    const auto stats = pipeline_->stats();
+    spdlog::info("odometry thread per scan (wall time, core/pipeline's timings): p50 {:.2f} ms p99 {:.2f} ms max {:.2f} ms; "
+                 "pipeline CPU: odometry {:.2f} s, mapping {:.2f} s for {} scans",
+                 odometry.quantile_us(0.5) * 1e-3, odometry.quantile_us(0.99) * 1e-3, odometry.quantile_us(1.0) * 1e-3,
+                 stats.odometry_cpu_s, stats.mapping_cpu_s, stats.odometry_done);
   }
 }
 
