@@ -72,16 +72,16 @@ void ScanAssembler::push(const DecodedPacket& packet, PacketCounters& counters) 
       ++hours;
       step_us += kHourUs;
     }
+    // The same device stamp again is a repeated datagram (a mirrored switch port, a replay
+    // tool sending twice): its firings are in the scan already, and taking them again would
+    // step the azimuth back across the cut. Drop it, count it, keep the scan.
+    if (step_us == 0) {
+      PacketCounters::bump(counters.time_jump);
+      return;
+    }
     jump = step_us < 0 || step_us > static_cast<std::int64_t>(config_.max_time_gap_ms) * 1000;
   }
   const std::int64_t origin_ns = (hours * kHourUs + packet.device_stamp_us) * kNsPerUs + packet.first_firing_offset_ns;
-  // A packet whose first firing is not after the last firing taken repeats device time: a
-  // datagram delivered twice, or stamps closer together than the firings they cover. Its points
-  // would land before the scan start or out of time order: drop it, count it, keep the scan.
-  if (have_stamp_ && !jump && packet.firing_count > 0 && origin_ns + packet.firings[0].time_offset_ns <= last_firing_ns_) {
-    PacketCounters::bump(counters.time_jump);
-    return;
-  }
   last_host_ns_ = packet.host_stamp_ns;
   have_host_ = true;
   if (jump) {
@@ -116,12 +116,16 @@ void ScanAssembler::push(const DecodedPacket& packet, PacketCounters& counters) 
       counted = true;
     }
     scan_.host_last_packet_ns = packet.host_stamp_ns;
-    last_firing_ns_ = firing_ns;
+    // Stamps closer together than the firings they cover (saloam-kitti2pcap writes more
+    // packets per revolution than the sensor fires) overlap the previous packet in time: the
+    // points keep their device times, but none goes before the scan start (an unsigned offset
+    // would wrap) and the scan's duration runs to its latest firing.
+    last_firing_ns_ = std::max(last_firing_ns_, firing_ns);
     const auto packet_in_scan = static_cast<std::uint16_t>(scan_.packet_count - 1);
     const std::int64_t rebase_ns = origin_ns - scan_.device_stamp_ns;
     for (int i = 0; i < firing.point_count; ++i) {
       LidarPoint point = packet.points[static_cast<std::size_t>(firing.first_point + i)];
-      point.time_offset_ns = static_cast<std::uint32_t>(rebase_ns + point.time_offset_ns);
+      point.time_offset_ns = static_cast<std::uint32_t>(std::max<std::int64_t>(0, rebase_ns + point.time_offset_ns));
       point.packet = packet_in_scan;
       scan_.points.push_back(point);
     }

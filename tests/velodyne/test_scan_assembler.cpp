@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "drivers/velodyne/decoder.hpp"
@@ -258,31 +259,40 @@ TEST(ScanAssembler, DuplicatedPacketIsDroppedAndCounted) {
 }
 
 // Device time that advances by less than a packet lasts (stamps closer together than the
-// firings they cover) would put a packet's first firings before the previous packet's last:
-// out of order in time. Such a packet is dropped like a duplicate.
-TEST(ScanAssembler, OverlappingPacketIsDropped) {
+// firings they cover, as saloam-kitti2pcap writes them) puts a packet's first firings before
+// the previous packet's last. The packet is kept with its device times; a point before the
+// scan start (packet 10 overlaps the firing of packet 9 that opened scan 1) gets offset 0
+// rather than wrapping to ~4.29 s, and the scan's duration is that of its latest firing.
+TEST(ScanAssembler, OverlappingPacketIsKeptWithoutWrappingTime) {
   Stream stream;
   Collector out;
   ScanAssemblerConfig config;
   config.emit_partial_scans = true;
   ScanAssembler assembler(config, out.sink());
-  for (int p = 0; p < 20; ++p) assembler.push(stream.next(), stream.counters);
-  stream.stamp_us -= 200;  // the next packet's first firing 200 us before this one's end
+  for (int p = 0; p < 10; ++p) assembler.push(stream.next(), stream.counters);
+  stream.stamp_us -= 200;  // packet 10's first firing 8 us before scan 1's first (packet 9's third)
   assembler.push(stream.next(), stream.counters);
-  EXPECT_EQ(stream.counters.time_jump.load(), 1U);
   stream.stamp_us += 200;
-  for (int p = 21; p < 400; ++p) assembler.push(stream.next(), stream.counters);
+  for (int p = 11; p < 800; ++p) assembler.push(stream.next(), stream.counters);
   assembler.finish();
-  EXPECT_EQ(stream.counters.time_jump.load(), 1U);
+  EXPECT_EQ(stream.counters.time_jump.load(), 0U);
+  ASSERT_EQ(out.scans.size(), 4U);
+  std::uint64_t total = 0;
   for (const Scan& scan : out.scans) {
-    for (std::size_t i = 1; i < scan.points.size(); ++i) {
-      const LidarPoint& a = scan.points[i - 1];
-      const LidarPoint& b = scan.points[i];
-      if (a.packet != b.packet) {
-        EXPECT_LT(a.time_offset_ns, b.time_offset_ns) << scan.sequence << " point " << i;
-      }
+    total += scan.points.size();
+    EXPECT_LT(scan.duration_ns, 101'000'000U);
+    for (const LidarPoint& point : scan.points) {
+      EXPECT_LE(point.time_offset_ns, scan.duration_ns + 48'000U) << scan.sequence;
     }
   }
+  EXPECT_EQ(total, stream.decoded_points);  // every point once
+  EXPECT_EQ(out.scans[1].duration_ns, 1999U * 48'000U);
+  // Packet 10's first firing went to the scan start, its later ones keep their device times.
+  const Scan& scan1 = out.scans[1];
+  const auto first_of_packet10 = std::find_if(scan1.points.begin(), scan1.points.end(),
+                                              [](const LidarPoint& p) { return p.packet == 1; });
+  ASSERT_NE(first_of_packet10, scan1.points.end());
+  EXPECT_EQ(first_of_packet10->time_offset_ns, 0U);
 }
 
 TEST(ScanAssembler, HourRollOverIsUnwrapped) {
