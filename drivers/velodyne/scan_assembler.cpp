@@ -62,6 +62,12 @@ void ScanAssembler::finish() { close(ScanCloseReason::kEndOfStream); }
 
 void ScanAssembler::push(const DecodedPacket& packet, PacketCounters& counters) {
   poll(packet.host_stamp_ns);
+  // The device counts microseconds within the hour: a larger stamp is corrupt, and taking it
+  // would make the next good stamp look like the hour roll-over (every later time an hour off).
+  if (packet.device_stamp_us >= kHourUs) {
+    PacketCounters::bump(counters.time_jump);
+    return;
+  }
 
   // Unwrap the hourly roll-over; anything else that is not a small forward step is a jump.
   std::int64_t hours = hours_;

@@ -7,8 +7,9 @@
 // without a packet), when the device time jumps (backwards, or forwards by more than the gap
 // limit; counted in PacketCounters::time_jump), when it grows longer than any revolution can
 // (the head stopped while packets continue: closed as a stall), and by finish(). A packet whose
-// first firing is not after the last firing taken (a duplicated datagram, overlapping stamps)
-// is dropped and counted in time_jump; the open scan stays open.
+// first firing is not after the last firing taken (a duplicated datagram, overlapping stamps),
+// or whose stamp is not within the hour (corrupt), is dropped and counted in time_jump; the open
+// scan stays open.
 //
 // Device time: microseconds since the top of the hour, unwrapped across the hourly roll-over
 // (3.6e9 us), in ns since the top of the hour the stream started. Point time_offset_ns counts

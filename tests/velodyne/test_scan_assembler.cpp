@@ -302,6 +302,29 @@ TEST(ScanAssembler, HourRollOverIsUnwrapped) {
   for (const Scan& scan : out.scans) EXPECT_LT(scan.points.back().time_offset_ns, 101'000'000U);
 }
 
+// The device counts microseconds within the hour: a stamp of an hour or more is corrupt. It
+// used to be taken as a forward jump and the next good stamp as the hour roll-over, so every
+// later scan was stamped an hour late. It is dropped and counted in time_jump instead.
+TEST(ScanAssembler, StampBeyondTheHourIsDroppedWithoutShiftingTime) {
+  Stream stream;
+  Collector out;
+  ScanAssembler assembler(ScanAssemblerConfig{}, out.sink());
+  for (int p = 0; p < 500; ++p) {
+    DecodedPacket packet = stream.next();
+    if (p == 200) packet.device_stamp_us = 4'000'000'000U;  // above 3.6e9 us
+    assembler.push(packet, stream.counters);
+  }
+  assembler.finish();
+  EXPECT_EQ(stream.counters.time_jump.load(), 1U);
+  ASSERT_GE(out.scans.size(), 2U);
+  for (std::size_t i = 1; i < out.scans.size(); ++i) {
+    EXPECT_EQ(out.scans[i].device_stamp_ns - out.scans[i - 1].device_stamp_ns,
+              static_cast<std::int64_t>(out.scans[i - 1].duration_ns) + 48'000);
+  }
+  // Stream time starts at 1 s past the hour and lasts 500 x 288 us: well within the hour.
+  for (const Scan& scan : out.scans) EXPECT_LT(scan.device_stamp_ns, 2'000'000'000) << scan.sequence;
+}
+
 TEST(ScanAssembler, DualReturnKeepsBothReturnsOfAFiringTogether) {
   Stream stream(Model::kHdl64eS3, ReturnMode::kDual, "hdl64e_s3_nominal.yaml");
   stream.step_cdeg = 21;  // 57.6 us per firing at 10 Hz
