@@ -10,6 +10,9 @@ namespace {
 constexpr std::int64_t kNsPerUs = 1000;
 constexpr std::int64_t kNsPerMs = 1'000'000;
 constexpr std::int64_t kHourUs = kMicrosecondsPerHour;
+// Longest step across the top of the hour still taken as the roll-over, us: a minute of lost
+// packets; 50 min after a corrupt stamp is not.
+constexpr std::int64_t kMaxRollOverStepUs = 60'000'000;
 
 }  // namespace
 
@@ -74,7 +77,9 @@ void ScanAssembler::push(const DecodedPacket& packet, PacketCounters& counters) 
   bool jump = false;
   if (have_stamp_) {
     std::int64_t step_us = static_cast<std::int64_t>(packet.device_stamp_us) - last_stamp_us_;
-    if (step_us < -kHourUs / 2) {
+    // The top of the hour only when the unwrapped step is short (lost packets at most): a long
+    // one is a stamp that jumped ahead and came back, and the stream is still in this hour.
+    if (step_us < -kHourUs / 2 && step_us + kHourUs <= kMaxRollOverStepUs) {
       ++hours;
       step_us += kHourUs;
     }

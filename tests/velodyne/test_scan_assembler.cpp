@@ -325,6 +325,40 @@ TEST(ScanAssembler, StampBeyondTheHourIsDroppedWithoutShiftingTime) {
   for (const Scan& scan : out.scans) EXPECT_LT(scan.device_stamp_ns, 2'000'000'000) << scan.sequence;
 }
 
+// A corrupt stamp within the hour but far ahead (50 min) is a forward jump; the next good stamp
+// then steps back by more than half an hour, which is no roll-over: the stream did not advance
+// to the next hour, so later scans keep their times. A real roll-over across a gap of lost
+// packets still unwraps.
+TEST(ScanAssembler, OnlyASmallStepAcrossTheHourIsARollOver) {
+  {
+    Stream stream;
+    Collector out;
+    ScanAssembler assembler(ScanAssemblerConfig{}, out.sink());
+    for (int p = 0; p < 1000; ++p) {
+      DecodedPacket packet = stream.next();
+      if (p == 200) packet.device_stamp_us = 3'000'000'000U;
+      assembler.push(packet, stream.counters);
+    }
+    assembler.finish();
+    EXPECT_EQ(stream.counters.time_jump.load(), 2U);  // there and back
+    ASSERT_GE(out.scans.size(), 2U);
+    for (const Scan& scan : out.scans) EXPECT_LT(scan.device_stamp_ns, 2'000'000'000) << scan.sequence;
+  }
+  Stream stream;
+  stream.stamp_us = kMicrosecondsPerHour - 150'000;
+  Collector out;
+  ScanAssembler assembler(ScanAssemblerConfig{}, out.sink());
+  for (int p = 0; p < 1500; ++p) {
+    if (p == 600) stream.stamp_us += 100'000;  // 100 ms of packets lost across the hour
+    assembler.push(stream.next(), stream.counters);
+  }
+  assembler.finish();
+  EXPECT_EQ(stream.counters.time_jump.load(), 1U);
+  ASSERT_GE(out.scans.size(), 2U);
+  EXPECT_GT(out.scans.back().device_stamp_ns, static_cast<std::int64_t>(kMicrosecondsPerHour) * 1000);
+  EXPECT_LT(out.scans.back().device_stamp_ns, static_cast<std::int64_t>(kMicrosecondsPerHour) * 1000 + 1'000'000'000);
+}
+
 TEST(ScanAssembler, DualReturnKeepsBothReturnsOfAFiringTogether) {
   Stream stream(Model::kHdl64eS3, ReturnMode::kDual, "hdl64e_s3_nominal.yaml");
   stream.step_cdeg = 21;  // 57.6 us per firing at 10 Hz
