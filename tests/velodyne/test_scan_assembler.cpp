@@ -302,27 +302,35 @@ TEST(ScanAssembler, HourRollOverIsUnwrapped) {
   for (const Scan& scan : out.scans) EXPECT_LT(scan.points.back().time_offset_ns, 101'000'000U);
 }
 
+// `packets` packets of a stream starting 1 s past the hour, packet 200 with a corrupt stamp.
+std::vector<Scan> scans_with_corrupt_stamp(std::uint32_t corrupt_stamp_us, int packets, std::uint64_t& time_jumps) {
+  Stream stream;
+  Collector out;
+  ScanAssembler assembler(ScanAssemblerConfig{}, out.sink());
+  for (int p = 0; p < packets; ++p) {
+    DecodedPacket packet = stream.next();
+    if (p == 200) packet.device_stamp_us = corrupt_stamp_us;
+    assembler.push(packet, stream.counters);
+  }
+  assembler.finish();
+  time_jumps = stream.counters.time_jump.load();
+  return std::move(out.scans);
+}
+
 // The device counts microseconds within the hour: a stamp of an hour or more is corrupt. It
 // used to be taken as a forward jump and the next good stamp as the hour roll-over, so every
 // later scan was stamped an hour late. It is dropped and counted in time_jump instead.
 TEST(ScanAssembler, StampBeyondTheHourIsDroppedWithoutShiftingTime) {
-  Stream stream;
-  Collector out;
-  ScanAssembler assembler(ScanAssemblerConfig{}, out.sink());
-  for (int p = 0; p < 500; ++p) {
-    DecodedPacket packet = stream.next();
-    if (p == 200) packet.device_stamp_us = 4'000'000'000U;  // above 3.6e9 us
-    assembler.push(packet, stream.counters);
-  }
-  assembler.finish();
-  EXPECT_EQ(stream.counters.time_jump.load(), 1U);
-  ASSERT_GE(out.scans.size(), 2U);
-  for (std::size_t i = 1; i < out.scans.size(); ++i) {
-    EXPECT_EQ(out.scans[i].device_stamp_ns - out.scans[i - 1].device_stamp_ns,
-              static_cast<std::int64_t>(out.scans[i - 1].duration_ns) + 48'000);
+  std::uint64_t time_jumps = 0;
+  const std::vector<Scan> scans = scans_with_corrupt_stamp(4'000'000'000U, 500, time_jumps);  // above 3.6e9 us
+  EXPECT_EQ(time_jumps, 1U);
+  ASSERT_GE(scans.size(), 2U);
+  for (std::size_t i = 1; i < scans.size(); ++i) {
+    EXPECT_EQ(scans[i].device_stamp_ns - scans[i - 1].device_stamp_ns,
+              static_cast<std::int64_t>(scans[i - 1].duration_ns) + 48'000);
   }
   // Stream time starts at 1 s past the hour and lasts 500 x 288 us: well within the hour.
-  for (const Scan& scan : out.scans) EXPECT_LT(scan.device_stamp_ns, 2'000'000'000) << scan.sequence;
+  for (const Scan& scan : scans) EXPECT_LT(scan.device_stamp_ns, 2'000'000'000) << scan.sequence;
 }
 
 // A corrupt stamp within the hour but far ahead (50 min) is a forward jump; the next good stamp
@@ -331,18 +339,11 @@ TEST(ScanAssembler, StampBeyondTheHourIsDroppedWithoutShiftingTime) {
 // packets still unwraps.
 TEST(ScanAssembler, OnlyASmallStepAcrossTheHourIsARollOver) {
   {
-    Stream stream;
-    Collector out;
-    ScanAssembler assembler(ScanAssemblerConfig{}, out.sink());
-    for (int p = 0; p < 1000; ++p) {
-      DecodedPacket packet = stream.next();
-      if (p == 200) packet.device_stamp_us = 3'000'000'000U;
-      assembler.push(packet, stream.counters);
-    }
-    assembler.finish();
-    EXPECT_EQ(stream.counters.time_jump.load(), 2U);  // there and back
-    ASSERT_GE(out.scans.size(), 2U);
-    for (const Scan& scan : out.scans) EXPECT_LT(scan.device_stamp_ns, 2'000'000'000) << scan.sequence;
+    std::uint64_t time_jumps = 0;
+    const std::vector<Scan> scans = scans_with_corrupt_stamp(3'000'000'000U, 1000, time_jumps);
+    EXPECT_EQ(time_jumps, 2U);  // there and back
+    ASSERT_GE(scans.size(), 2U);
+    for (const Scan& scan : scans) EXPECT_LT(scan.device_stamp_ns, 2'000'000'000) << scan.sequence;
   }
   Stream stream;
   stream.stamp_us = kMicrosecondsPerHour - 150'000;
