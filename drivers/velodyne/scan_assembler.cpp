@@ -82,6 +82,11 @@ void ScanAssembler::push(const DecodedPacket& packet, PacketCounters& counters) 
     if (step_us < -kHourUs / 2 && step_us + kHourUs <= kMaxRollOverStepUs) {
       ++hours;
       step_us += kHourUs;
+    } else if (step_us > kHourUs / 2 && kHourUs - step_us <= kMaxRollOverStepUs) {
+      // Back to just before the top of the hour: the roll-over just taken came from a corrupt
+      // stamp. Undone, so that later times do not stay an hour ahead (a backwards jump).
+      --hours;
+      step_us -= kHourUs;
     }
     jump = step_us < 0 || step_us > static_cast<std::int64_t>(config_.max_time_gap_ms) * 1000;
   }

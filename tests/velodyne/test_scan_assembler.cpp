@@ -333,6 +333,25 @@ TEST(ScanAssembler, StampBeyondTheHourIsDroppedWithoutShiftingTime) {
   for (const Scan& scan : scans) EXPECT_LT(scan.device_stamp_ns, 2'000'000'000) << scan.sequence;
 }
 
+// The mirror case: near the end of the hour, a corrupt stamp just past the top of the hour looks
+// like the roll-over; the next good stamp, a moment before the hour again, takes it back.
+TEST(ScanAssembler, ARollOverTakenBackIsUndone) {
+  Stream stream;
+  stream.stamp_us = kMicrosecondsPerHour - 400'000;  // 0.4 s before the hour: no real roll-over
+  Collector out;
+  ScanAssembler assembler(ScanAssemblerConfig{}, out.sink());
+  for (int p = 0; p < 1000; ++p) {
+    DecodedPacket packet = stream.next();
+    if (p == 200) packet.device_stamp_us = 1'000'000U;  // 1 s past the hour
+    assembler.push(packet, stream.counters);
+  }
+  assembler.finish();
+  EXPECT_EQ(stream.counters.time_jump.load(), 2U);
+  ASSERT_GE(out.scans.size(), 2U);
+  const auto hour_ns = static_cast<std::int64_t>(kMicrosecondsPerHour) * 1000;
+  for (const Scan& scan : out.scans) EXPECT_LT(scan.device_stamp_ns, hour_ns) << scan.sequence;
+}
+
 // A corrupt stamp within the hour but far ahead (50 min) is a forward jump; the next good stamp
 // then steps back by more than half an hour, which is no roll-over: the stream did not advance
 // to the next hour, so later scans keep their times. A real roll-over across a gap of lost
