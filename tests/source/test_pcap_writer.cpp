@@ -160,6 +160,20 @@ TEST(PcapWriter, RefusesBadConfigurationsAndUnwritablePaths) {
   EXPECT_THROW(writer.write_udp(0, kSensor, kHost, numbered_payload(1)), PcapWriteError);
 }
 
+// A full disk shows when the buffered frames are flushed: close() must say so, naming the file
+// and the frame count, not leave a silently short capture. /dev/full fails every write.
+TEST(PcapWriter, AFullDiskIsAnErrorOnClose) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  PcapWriter writer("/dev/full");
+  for (std::uint32_t i = 0; i < 10; ++i) writer.write_udp(i * 1000, kSensor, kHost, numbered_payload(i));
+  try {
+    writer.close();
+    ADD_FAILURE() << "a full disk went unnoticed";
+  } catch (const PcapWriteError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/full: write failed after 10 frames"), std::string::npos) << e.what();
+  }
+}
+
 // ---- independent check: tshark must decode our files with valid checksums ----
 
 std::string run(const std::string& command) {
