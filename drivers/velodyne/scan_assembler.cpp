@@ -10,6 +10,9 @@ namespace {
 constexpr std::int64_t kNsPerUs = 1000;
 constexpr std::int64_t kNsPerMs = 1'000'000;
 constexpr std::int64_t kHourUs = kMicrosecondsPerHour;
+// Longest step across the top of the hour still taken as the roll-over, us: a minute of lost
+// packets; 50 min after a corrupt stamp is not.
+constexpr std::int64_t kMaxRollOverStepUs = 60'000'000;
 
 }  // namespace
 
@@ -62,15 +65,28 @@ void ScanAssembler::finish() { close(ScanCloseReason::kEndOfStream); }
 
 void ScanAssembler::push(const DecodedPacket& packet, PacketCounters& counters) {
   poll(packet.host_stamp_ns);
+  // The device counts microseconds within the hour: a larger stamp is corrupt, and taking it
+  // would make the next good stamp look like the hour roll-over (every later time an hour off).
+  if (packet.device_stamp_us >= kHourUs) {
+    PacketCounters::bump(counters.time_jump);
+    return;
+  }
 
   // Unwrap the hourly roll-over; anything else that is not a small forward step is a jump.
   std::int64_t hours = hours_;
   bool jump = false;
   if (have_stamp_) {
     std::int64_t step_us = static_cast<std::int64_t>(packet.device_stamp_us) - last_stamp_us_;
-    if (step_us < -kHourUs / 2) {
+    // The top of the hour only when the unwrapped step is short (lost packets at most): a long
+    // one is a stamp that jumped ahead and came back, and the stream is still in this hour.
+    if (step_us < -kHourUs / 2 && step_us + kHourUs <= kMaxRollOverStepUs) {
       ++hours;
       step_us += kHourUs;
+    } else if (step_us > kHourUs / 2 && kHourUs - step_us <= kMaxRollOverStepUs) {
+      // Back to just before the top of the hour: the roll-over just taken came from a corrupt
+      // stamp. Undone, so that later times do not stay an hour ahead (a backwards jump).
+      --hours;
+      step_us -= kHourUs;
     }
     // The same device stamp again is a repeated datagram (a mirrored switch port, a replay
     // tool sending twice): its firings are in the scan already, and taking them again would
