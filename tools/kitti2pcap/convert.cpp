@@ -198,14 +198,15 @@ ConvertReport convert(const ConvertConfig& config) {
   std::int64_t last_stamp_ns = config.start_device_ns - 1'000'000;
   packed.resize(scans.size());
   for (std::size_t s = 0; s < scans.size(); ++s) {
-    // Twice: the second packing starts from the points as re-distorted at the first one's
-    // firing times, so that a point's firing agrees with its time (at the seam, where a point
-    // may belong to either end of the sweep, the first guess can be the wrong end).
-    // A point whose firing time puts it off its laser's cone (next to the seam, where its
-    // laser fires it at the other end of the sweep than KITTI assumed) is left out.
+    // Packed again from the points as re-distorted at the previous packing's firing times,
+    // until no point changes sides (at most 3 times), so that a point's firing agrees with its
+    // time. A point whose firing time puts it off its laser's cone (next to the seam, where
+    // its laser fires it at the other end of the sweep than KITTI assumed) is left out.
     const std::int64_t stamp_before_ns = last_stamp_ns;
     std::vector<std::uint8_t> seam(scans[s].points.size(), 0);
-    for (int round = 0; round < (config.redistort ? 2 : 1); ++round) {
+    bool new_seam = true;
+    for (int round = 0; round < (config.redistort ? 3 : 1) && (round < 2 || new_seam); ++round) {
+      new_seam = false;
       last_stamp_ns = stamp_before_ns;
       stamps[s].clear();
       packed[s] = packer.pack(raw[s], seam);
@@ -233,14 +234,15 @@ ConvertReport convert(const ConvertConfig& config) {
         const LaserFit& laser = fit.lasers[scans[s].line[i]];
         if (std::abs(cone_distance_m(r, laser)) > std::abs(cone_distance_m({settled.x_m, settled.y_m, settled.z_m}, laser)) + 0.01) {
           seam[i] = 1;
+          new_seam = true;
           continue;
         }
-        raw[s].points[i].x_m = static_cast<float>(r.x());
-        raw[s].points[i].y_m = static_cast<float>(r.y());
-        raw[s].points[i].z_m = static_cast<float>(r.z());
+        settled.x_m = static_cast<float>(r.x());
+        settled.y_m = static_cast<float>(r.y());
+        settled.z_m = static_cast<float>(r.z());
       }
     }
-    if (config.redistort) packer.rewrite(raw[s], packed[s]);
+    if (config.redistort) packer.rewrite(raw[s], seam, packed[s]);
   }
 
   // 3. The pcap, decoded again as it is written.

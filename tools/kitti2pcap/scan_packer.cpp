@@ -109,13 +109,14 @@ bool ScanPacker::write(const LinedScan& scan, std::size_t i, std::size_t f, Pack
   return true;
 }
 
-void ScanPacker::rewrite(const LinedScan& scan, PackedScan& packed) const {
+void ScanPacker::rewrite(const LinedScan& scan, const std::vector<std::uint8_t>& seam, PackedScan& packed) const {
   for (std::size_t i = 0; i < packed.point_firing.size(); ++i) {
     if (packed.point_firing[i] < 0) continue;
     const auto f = static_cast<std::size_t>(packed.point_firing[i]);
     const double before_m = packed.residual_m[i];
-    bool placed = write(scan, i, f, packed);
-    if (placed && packed.residual_m[i] > before_m + config_.max_rewrite_growth_m) {
+    const bool flagged = i < seam.size() && seam[i];
+    bool placed = !flagged && write(scan, i, f, packed);
+    if (flagged || (placed && packed.residual_m[i] > before_m + config_.max_rewrite_growth_m)) {
       ++packed.unplaced[static_cast<std::size_t>(Unplaced::kSeam)];
       placed = false;
     }

@@ -53,7 +53,8 @@ class ScanPacker {
   /// point that no longer fits its laser's beam or range is taken out and counted, and so is
   /// one that moved off its beam by more than `max_rewrite_growth_m` (kSeam: next to the seam,
   /// a point KITTI took as fired at one end of the sweep that its laser can only fire at the other).
-  void rewrite(const LinedScan& scan, PackedScan& packed) const;
+  /// Points flagged in `seam` are taken out (kSeam).
+  void rewrite(const LinedScan& scan, const std::vector<std::uint8_t>& seam, PackedScan& packed) const;
 
  private:
   // Point i into firing f at its laser's channel; false (counted) if it does not fit.
