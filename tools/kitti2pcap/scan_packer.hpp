@@ -1,11 +1,13 @@
 #pragma once
 // One KITTI scan as HDL-64E firings: each point goes to its own laser (its KITTI line), in a
 // firing whose encoder azimuth reproduces its horizontal angle (through the fitted rotational
-// correction), at the raw distance whose decoded point is nearest it. Points of one firing
-// of the real sensor share one azimuth again; the few that do not (fit noise) open another
-// firing, so that no point is moved by more than the 0.01 deg azimuth step.
+// correction), at the raw distance whose decoded point is nearest it. Points share a
+// firing when its one azimuth reproduces each within max_angle_error (2 mm); a point it does
+// not reproduce opens another firing, so that no point is moved by more than that. (KITTI's
+// re-distorted points lie on their cones but mostly not on one firing grid: a scan takes
+// ~13x the sensor's firings, docs/simulator.md.)
 //
-// Firings run clockwise from the cut azimuth (KITTI's scans begin and end behind the car,
+// Firings run clockwise from the cut azimuth (KITTI's sweeps begin and end behind the car,
 // where its motion compensation has its seam), 6 to a packet (single return).
 
 #include <cstdint>
