@@ -219,12 +219,13 @@ TEST(Kitti2Pcap, RealSemanticKittiScansRoundTrip) {
   EXPECT_EQ(total.decoded, total.written);
   EXPECT_EQ(total.written + total.unplaced[static_cast<std::size_t>(Unplaced::kSeam)], total.points);
   // The target: at least 99 % within 2 cm once deskewed with the fitted motion. Measured
-  // (BENCHMARK.md): 99.993 % of all points (49 not placed at the seam, 5 decoded beyond 2 cm:
-  // floor points at y = 0), worst 0.079 m.
+  // (BENCHMARK.md): 99.993 % of all points (49 not placed at the seam), every decoded point
+  // within 2 cm (worst 0.012 m) once the 5 at KITTI's line boundary go to their laser.
   EXPECT_GT(share_2cm, 0.9995);
   EXPECT_GT(share_5cm, 0.9995);
-  EXPECT_LE(total.decoded - total.within_2cm, 10u);
-  EXPECT_LT(total.worst_m, 0.1);
+  EXPECT_EQ(total.within_2cm, total.decoded);
+  EXPECT_LT(total.worst_m, 0.02);
+  EXPECT_LE(report.relined_points, 20u);
   EXPECT_LE(total.unplaced[static_cast<std::size_t>(Unplaced::kSeam)], 100u);
   // Not deskewed, the decoded points are where the sensor saw them: the compensation is
   // ~0.4 m at the seam.

@@ -171,6 +171,25 @@ ConvertReport convert(const ConvertConfig& config) {
     for (std::size_t s = 0; s < scans.size(); ++s) raw[s] = redistort_scan(scans[s], motion[s], config.sweep, cones);
     fit = fit_calibration(raw);
   }
+  // KITTI's lines begin straight ahead, where a point can be stored in the line next to its
+  // laser's: it goes to the neighbouring laser when that one's cone fits it (within 5 mm) and
+  // its own does not (beyond 2 cm).
+  for (std::size_t s = 0; s < scans.size(); ++s) {
+    for (std::size_t i = 0; i < raw[s].points.size(); ++i) {
+      const auto& q = raw[s].points[i];
+      const int k = raw[s].line[i];
+      if (k >= 64 || std::abs(std::atan2(q.y_m, q.x_m)) > 0.02) continue;
+      const Eigen::Vector3d p(q.x_m, q.y_m, q.z_m);
+      if (std::abs(cone_distance_m(p, fit.lasers[static_cast<std::size_t>(k)])) < 0.02) continue;
+      for (const int n : {k - 1, k + 1}) {
+        if (n >= 0 && n < 64 && std::abs(cone_distance_m(p, fit.lasers[static_cast<std::size_t>(n)])) < 0.005) {
+          raw[s].line[i] = scans[s].line[i] = static_cast<std::uint8_t>(n);
+          ++report.relined_points;
+          break;
+        }
+      }
+    }
+  }
   report.firing_step_deg = fit.firing_step_deg;
   report.lasers = fit.lasers;
   report.calibration = sibling(config.pcap, ".calib.yaml");

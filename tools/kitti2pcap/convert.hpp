@@ -58,6 +58,7 @@ struct ConvertReport {
   std::filesystem::path calibration, sidecar, motion;
   MotionFit motion_fit;  ///< empty without re-distortion
   double firing_step_deg = 0.0;
+  std::size_t relined_points = 0;  ///< points at KITTI's line boundary (straight ahead) moved to the neighbouring laser
   std::vector<LaserFit> lasers;
   ScanReport total() const;
 };

@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
                     l.vert_offset_m, l.rot_correction_rad * 180 / M_PI, l.rms_residual_m, l.phase_coherence);
       }
     }
+    std::printf("%zu points at KITTI's line boundary moved to the neighbouring laser\n", report.relined_points);
     std::printf("firing step %.4f deg; wrote %s, %s%s%s\n", report.firing_step_deg, config.pcap.c_str(), report.calibration.c_str(),
                 report.sidecar.empty() ? "" : ", ", report.sidecar.c_str());
   } catch (const std::exception& e) {
