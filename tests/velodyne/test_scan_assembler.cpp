@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "drivers/velodyne/decoder.hpp"
@@ -258,31 +259,40 @@ TEST(ScanAssembler, DuplicatedPacketIsDroppedAndCounted) {
 }
 
 // Device time that advances by less than a packet lasts (stamps closer together than the
-// firings they cover) would put a packet's first firings before the previous packet's last:
-// out of order in time. Such a packet is dropped like a duplicate.
-TEST(ScanAssembler, OverlappingPacketIsDropped) {
+// firings they cover, as saloam-kitti2pcap writes them) puts a packet's first firings before
+// the previous packet's last. The packet is kept with its device times; a point before the
+// scan start (packet 10 overlaps the firing of packet 9 that opened scan 1) gets offset 0
+// rather than wrapping to ~4.29 s, and the scan's duration is that of its latest firing.
+TEST(ScanAssembler, OverlappingPacketIsKeptWithoutWrappingTime) {
   Stream stream;
   Collector out;
   ScanAssemblerConfig config;
   config.emit_partial_scans = true;
   ScanAssembler assembler(config, out.sink());
-  for (int p = 0; p < 20; ++p) assembler.push(stream.next(), stream.counters);
-  stream.stamp_us -= 200;  // the next packet's first firing 200 us before this one's end
+  for (int p = 0; p < 10; ++p) assembler.push(stream.next(), stream.counters);
+  stream.stamp_us -= 200;  // packet 10's first firing 8 us before scan 1's first (packet 9's third)
   assembler.push(stream.next(), stream.counters);
-  EXPECT_EQ(stream.counters.time_jump.load(), 1U);
   stream.stamp_us += 200;
-  for (int p = 21; p < 400; ++p) assembler.push(stream.next(), stream.counters);
+  for (int p = 11; p < 800; ++p) assembler.push(stream.next(), stream.counters);
   assembler.finish();
-  EXPECT_EQ(stream.counters.time_jump.load(), 1U);
+  EXPECT_EQ(stream.counters.time_jump.load(), 0U);
+  ASSERT_EQ(out.scans.size(), 4U);
+  std::uint64_t total = 0;
   for (const Scan& scan : out.scans) {
-    for (std::size_t i = 1; i < scan.points.size(); ++i) {
-      const LidarPoint& a = scan.points[i - 1];
-      const LidarPoint& b = scan.points[i];
-      if (a.packet != b.packet) {
-        EXPECT_LT(a.time_offset_ns, b.time_offset_ns) << scan.sequence << " point " << i;
-      }
+    total += scan.points.size();
+    EXPECT_LT(scan.duration_ns, 101'000'000U);
+    for (const LidarPoint& point : scan.points) {
+      EXPECT_LE(point.time_offset_ns, scan.duration_ns + 48'000U) << scan.sequence;
     }
   }
+  EXPECT_EQ(total, stream.decoded_points);  // every point once
+  EXPECT_EQ(out.scans[1].duration_ns, 1999U * 48'000U);
+  // Packet 10's first firing went to the scan start, its later ones keep their device times.
+  const Scan& scan1 = out.scans[1];
+  const auto first_of_packet10 = std::find_if(scan1.points.begin(), scan1.points.end(),
+                                              [](const LidarPoint& p) { return p.packet == 1; });
+  ASSERT_NE(first_of_packet10, scan1.points.end());
+  EXPECT_EQ(first_of_packet10->time_offset_ns, 0U);
 }
 
 TEST(ScanAssembler, HourRollOverIsUnwrapped) {
@@ -300,6 +310,83 @@ TEST(ScanAssembler, HourRollOverIsUnwrapped) {
   }
   EXPECT_GT(out.scans.back().device_stamp_ns, static_cast<std::int64_t>(kMicrosecondsPerHour) * 1000);
   for (const Scan& scan : out.scans) EXPECT_LT(scan.points.back().time_offset_ns, 101'000'000U);
+}
+
+// `packets` packets of a stream starting 1 s past the hour, packet 200 with a corrupt stamp.
+std::vector<Scan> scans_with_corrupt_stamp(std::uint32_t corrupt_stamp_us, int packets, std::uint64_t& time_jumps) {
+  Stream stream;
+  Collector out;
+  ScanAssembler assembler(ScanAssemblerConfig{}, out.sink());
+  for (int p = 0; p < packets; ++p) {
+    DecodedPacket packet = stream.next();
+    if (p == 200) packet.device_stamp_us = corrupt_stamp_us;
+    assembler.push(packet, stream.counters);
+  }
+  assembler.finish();
+  time_jumps = stream.counters.time_jump.load();
+  return std::move(out.scans);
+}
+
+// The device counts microseconds within the hour: a stamp of an hour or more is corrupt. It
+// used to be taken as a forward jump and the next good stamp as the hour roll-over, so every
+// later scan was stamped an hour late. It is dropped and counted in time_jump instead.
+TEST(ScanAssembler, StampBeyondTheHourIsDroppedWithoutShiftingTime) {
+  std::uint64_t time_jumps = 0;
+  const std::vector<Scan> scans = scans_with_corrupt_stamp(4'000'000'000U, 500, time_jumps);  // above 3.6e9 us
+  EXPECT_EQ(time_jumps, 1U);
+  ASSERT_GE(scans.size(), 2U);
+  for (std::size_t i = 1; i < scans.size(); ++i) {
+    EXPECT_EQ(scans[i].device_stamp_ns - scans[i - 1].device_stamp_ns,
+              static_cast<std::int64_t>(scans[i - 1].duration_ns) + 48'000);
+  }
+  // Stream time starts at 1 s past the hour and lasts 500 x 288 us: well within the hour.
+  for (const Scan& scan : scans) EXPECT_LT(scan.device_stamp_ns, 2'000'000'000) << scan.sequence;
+}
+
+// The mirror case: near the end of the hour, a corrupt stamp just past the top of the hour looks
+// like the roll-over; the next good stamp, a moment before the hour again, takes it back.
+TEST(ScanAssembler, ARollOverTakenBackIsUndone) {
+  Stream stream;
+  stream.stamp_us = kMicrosecondsPerHour - 400'000;  // 0.4 s before the hour: no real roll-over
+  Collector out;
+  ScanAssembler assembler(ScanAssemblerConfig{}, out.sink());
+  for (int p = 0; p < 1000; ++p) {
+    DecodedPacket packet = stream.next();
+    if (p == 200) packet.device_stamp_us = 1'000'000U;  // 1 s past the hour
+    assembler.push(packet, stream.counters);
+  }
+  assembler.finish();
+  EXPECT_EQ(stream.counters.time_jump.load(), 2U);
+  ASSERT_GE(out.scans.size(), 2U);
+  const auto hour_ns = static_cast<std::int64_t>(kMicrosecondsPerHour) * 1000;
+  for (const Scan& scan : out.scans) EXPECT_LT(scan.device_stamp_ns, hour_ns) << scan.sequence;
+}
+
+// A corrupt stamp within the hour but far ahead (50 min) is a forward jump; the next good stamp
+// then steps back by more than half an hour, which is no roll-over: the stream did not advance
+// to the next hour, so later scans keep their times. A real roll-over across a gap of lost
+// packets still unwraps.
+TEST(ScanAssembler, OnlyASmallStepAcrossTheHourIsARollOver) {
+  {
+    std::uint64_t time_jumps = 0;
+    const std::vector<Scan> scans = scans_with_corrupt_stamp(3'000'000'000U, 1000, time_jumps);
+    EXPECT_EQ(time_jumps, 2U);  // there and back
+    ASSERT_GE(scans.size(), 2U);
+    for (const Scan& scan : scans) EXPECT_LT(scan.device_stamp_ns, 2'000'000'000) << scan.sequence;
+  }
+  Stream stream;
+  stream.stamp_us = kMicrosecondsPerHour - 150'000;
+  Collector out;
+  ScanAssembler assembler(ScanAssemblerConfig{}, out.sink());
+  for (int p = 0; p < 1500; ++p) {
+    if (p == 600) stream.stamp_us += 100'000;  // 100 ms of packets lost across the hour
+    assembler.push(stream.next(), stream.counters);
+  }
+  assembler.finish();
+  EXPECT_EQ(stream.counters.time_jump.load(), 1U);
+  ASSERT_GE(out.scans.size(), 2U);
+  EXPECT_GT(out.scans.back().device_stamp_ns, static_cast<std::int64_t>(kMicrosecondsPerHour) * 1000);
+  EXPECT_LT(out.scans.back().device_stamp_ns, static_cast<std::int64_t>(kMicrosecondsPerHour) * 1000 + 1'000'000'000);
 }
 
 TEST(ScanAssembler, DualReturnKeepsBothReturnsOfAFiringTogether) {
