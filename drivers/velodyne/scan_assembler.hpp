@@ -6,7 +6,9 @@
 // also closed when no packet arrives for the stall timeout (host time; poll() notices it
 // without a packet), when the device time jumps (backwards, or forwards by more than the gap
 // limit; counted in PacketCounters::time_jump), when it grows longer than any revolution can
-// (the head stopped while packets continue: closed as a stall), and by finish().
+// (the head stopped while packets continue: closed as a stall), and by finish(). A packet whose
+// first firing is not after the last firing taken (a duplicated datagram, overlapping stamps)
+// is dropped and counted in time_jump; the open scan stays open.
 //
 // Device time: microseconds since the top of the hour, unwrapped across the hourly roll-over
 // (3.6e9 us), in ns since the top of the hour the stream started. Point time_offset_ns counts
@@ -38,6 +40,10 @@ struct ScanAssemblerConfig {
   /// Emit partial scans: those that did not begin at a cut (the stream's first scan, the first
   /// after a stall or a time jump). Downstream stages expect whole revolutions, hence off.
   bool emit_partial_scans = false;
+  /// Emit the scan finish() closes, which ends with the data short of the cut (a partial scan
+  /// too) when it began at a cut. On by default: kitti2pcap and the simulator need a
+  /// recording's last packets; saloam-decode turns it off unless --partial.
+  bool emit_end_of_stream_scan = true;
   /// Points reserved when a scan opens, at least (one allocation per scan, none per packet);
   /// later scans reserve 1/8 more than the previous one had, so dual-return scans (~220 k
   /// points) stop reallocating after the first.

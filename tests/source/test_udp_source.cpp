@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <ctime>
+#include <filesystem>
 #include <thread>
 
 #include "drivers/source/udp_source.hpp"
@@ -187,6 +188,8 @@ TEST(UdpSource, CountsWhatTheKernelDroppedOnAFullBuffer) {
   ++got;
   EXPECT_LT(got, 201u) << "the small buffer must have overflowed";
   EXPECT_EQ(got + source.stats().kernel_drops, 201u) << "every datagram received or counted as dropped";
+  // The status thread reads PacketCounters, not the source's own stats: the drops must be there.
+  EXPECT_EQ(counters.kernel_drops.load(), source.stats().kernel_drops);
 }
 
 TEST(UdpSource, JoinsAMulticastGroup) {
@@ -242,6 +245,44 @@ TEST(UdpSource, RefusesBadConfigurationsNamingTheProblem) {
   UdpSourceConfig zero_batch = loopback_config();
   zero_batch.batch_size = 0;
   EXPECT_NE(error_of(zero_batch).find("batch_size 0"), std::string::npos);
+}
+
+// An unbounded timeout (milliseconds::max()) must not overflow the deadline arithmetic
+// (signed overflow: UBSan stops the asan build here before the fix).
+TEST(UdpSource, UnboundedTimeoutStillDelivers) {
+  velodyne::PacketCounters counters;
+  UdpSource source(loopback_config(), counters);
+  UdpSender sender;
+  ASSERT_TRUE(sender.send(source.local_endpoint(), numbered_payload(7)));
+  velodyne::RawPacket packet;
+  ASSERT_EQ(source.read(packet, std::chrono::milliseconds::max()), ReadResult::kPacket);
+  EXPECT_EQ(packet.size, 1206u);
+}
+
+// A constructor that throws never runs the destructor: every failure after socket() must
+// close the socket itself (a daemon retrying a bad config would otherwise run out of fds).
+TEST(UdpSource, FailedConstructionClosesTheSocket) {
+  const auto open_fds = [] {
+    std::size_t n = 0;
+    for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) ++n;
+    return n;
+  };
+  velodyne::PacketCounters counters;
+  UdpSource taken(loopback_config(), counters);
+  UdpSourceConfig bad_group = loopback_config();
+  bad_group.multicast_group = "not-a-group";
+  UdpSourceConfig bad_interface = loopback_config();
+  bad_interface.multicast_group = "239.255.0.1";
+  bad_interface.multicast_interface = "nowhere";
+  UdpSourceConfig port_in_use = loopback_config();
+  port_in_use.port = taken.local_endpoint().port;
+  const std::size_t before = open_fds();
+  for (int i = 0; i < 10; ++i) {
+    for (const UdpSourceConfig* config : {&bad_group, &bad_interface, &port_in_use}) {
+      EXPECT_THROW({ UdpSource source(*config, counters); }, SourceError);
+    }
+  }
+  EXPECT_EQ(open_fds(), before);
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <limits>
+
 #include "drivers/udp_pose/json_lines.hpp"
 #include "drivers/udp_pose/le_bytes.hpp"
 #include "drivers/udp_pose/pose_datagram.hpp"
@@ -98,6 +100,26 @@ TEST(PoseDatagram, BadSizesAndHeadersNameTheProblem) {
   EXPECT_NE(error.find("label source 9"), std::string::npos) << error;
 }
 
+// A datagram with a valid CRC can still carry a quaternion that is no rotation (a zero or NaN
+// from a broken sender): normalising it gives NaN everywhere, so it is refused by name.
+TEST(PoseDatagram, NonUnitQuaternionIsRefused) {
+  PoseDatagram d;
+  encode_pose(PoseEstimate{}, 1, 2, d);
+  for (const double w : {0.0, 0.5, 2.0, std::numeric_limits<double>::quiet_NaN()}) {
+    auto bad = d;
+    put_le<double>(bad, 72, w);  // qw; x, y, z are 0 for the identity
+    seal_datagram(bad);
+    std::string error;
+    EXPECT_FALSE(decode_pose(bad, error)) << w;
+    EXPECT_NE(error.find("quaternion"), std::string::npos) << w << ": " << error;
+  }
+  auto slightly_off = d;
+  put_le<double>(slightly_off, 72, 1.0 + 1e-7);  // rounding of a sender in float: accepted
+  seal_datagram(slightly_off);
+  std::string error;
+  EXPECT_TRUE(decode_pose(slightly_off, error)) << error;
+}
+
 StatusReport sample_report() {
   StatusReport r;
   r.host_stamp_ns = 1'700'000'000'000'000'000;
@@ -169,6 +191,28 @@ TEST(JsonLines, ParseAsJsonWithTheSameValues) {
   EXPECT_EQ(s["latency_p99_ms"].get<double>(), 27.5);
   EXPECT_EQ(s["sensor_present"], true);
   EXPECT_EQ(s["label_source"], "rules");
+}
+
+// JSON has no NaN: an unknown covariance (NaN, as the CAN packer also expects) or an undefined
+// latency must still give a line that parses, with null in its place.
+TEST(JsonLines, NonFiniteNumbersAreNull) {
+  PoseEstimate pose = test::scripted_pose(2).pose;
+  pose.covariance_diag[0] = std::numeric_limits<float>::quiet_NaN();
+  pose.covariance_diag[5] = std::numeric_limits<float>::infinity();
+  pose.v_world_mps.y() = -std::numeric_limits<double>::infinity();
+  JsonLineBuffer buffer;
+  const auto j = nlohmann::json::parse(format_pose_json(pose, 1, 2, buffer));
+  EXPECT_TRUE(j["cov_diag"][0].is_null());
+  EXPECT_TRUE(j["cov_diag"][5].is_null());
+  EXPECT_EQ(j["cov_diag"][1].get<float>(), pose.covariance_diag[1]);
+  EXPECT_TRUE(j["v_mps"][1].is_null());
+  EXPECT_EQ(j["v_mps"][0].get<double>(), pose.v_world_mps.x());
+
+  StatusReport report = sample_report();
+  report.latency_p50_ms = std::numeric_limits<float>::quiet_NaN();
+  const auto s = nlohmann::json::parse(format_status_json(report, 4, buffer));
+  EXPECT_TRUE(s["latency_p50_ms"].is_null());
+  EXPECT_EQ(s["latency_p99_ms"].get<double>(), 27.5);
 }
 
 }  // namespace

@@ -120,6 +120,32 @@ TEST(ScanAssembler, DropsPartialScansByDefault) {
   EXPECT_GE(out.scans[0].points.front().azimuth_cdeg, 18000);
 }
 
+// The scan finish() closes ends with the data, short of the cut: a partial scan. It is emitted
+// by default (kitti2pcap and the simulator need a recording's last packets) and dropped, and
+// counted, with emit_end_of_stream_scan off (saloam-decode without --partial).
+TEST(ScanAssembler, EndOfStreamScanFollowsItsOwnSwitch) {
+  for (const bool keep_end : {true, false}) {
+    for (const bool partial : {true, false}) {
+      SCOPED_TRACE(testing::Message() << "emit_end_of_stream_scan " << keep_end << ", emit_partial_scans " << partial);
+      Stream stream;
+      Collector out;
+      ScanAssemblerConfig config;
+      config.emit_end_of_stream_scan = keep_end;
+      config.emit_partial_scans = partial;
+      ScanAssembler assembler(config, out.sink());
+      // 800 packets = 4800 firings: cuts at firings 56, 2056, 4056; firings 4056..4799 remain.
+      for (int p = 0; p < 800; ++p) assembler.push(stream.next(), stream.counters);
+      assembler.finish();
+      const bool end_kept = keep_end || partial;  // partial scans include the last
+      ASSERT_EQ(out.scans.size(), 2U + (partial ? 1U : 0U) + (end_kept ? 1U : 0U));
+      EXPECT_EQ(assembler.partial_scans_dropped(), (partial ? 0U : 1U) + (end_kept ? 0U : 1U));
+      EXPECT_EQ(out.scans.back().close_reason, end_kept ? ScanCloseReason::kEndOfStream : ScanCloseReason::kAzimuthCut);
+      // Only the drop of the last scan changes: sequences stay dense.
+      for (std::size_t i = 0; i < out.scans.size(); ++i) EXPECT_EQ(out.scans[i].sequence, i);
+    }
+  }
+}
+
 // Time offsets, by hand: scan 1 starts at firing 56 = firing 2 of packet 9. Packet 9's device
 // stamp is 1 000 000 + 9 x 288 us; its first firing is 288 us earlier; firing 2 starts 96 us
 // later. A point of packet 10 (scan packet 1), block 3 (firing 1, lower), channel 6 fired
@@ -201,6 +227,61 @@ TEST(ScanAssembler, TimeJumpsAreCountedAndClose) {
     for (int p = 0; p < 400; ++p) assembler.push(stream.next(), stream.counters);
     EXPECT_EQ(stream.counters.time_jump.load(), 1U);
     EXPECT_EQ(assembler.partial_scans_dropped(), 2U);  // the stream's first, and the one after the jump
+  }
+}
+
+// A datagram delivered twice (same device stamp) must not append its firings again: they would
+// go before the scan start (time offsets wrapping to ~4.29 s) and cut a spurious scan. Packet 9
+// holds the cut (firing 56 = its firing 2), the worst place for a duplicate.
+TEST(ScanAssembler, DuplicatedPacketIsDroppedAndCounted) {
+  Stream stream;
+  Collector out;
+  ScanAssemblerConfig config;
+  config.emit_partial_scans = true;
+  ScanAssembler assembler(config, out.sink());
+  for (int p = 0; p < 10; ++p) assembler.push(stream.next(), stream.counters);
+  assembler.push(stream.decoded, stream.counters);  // packet 9 again
+  for (int p = 10; p < 800; ++p) assembler.push(stream.next(), stream.counters);
+  assembler.finish();
+  EXPECT_EQ(stream.counters.time_jump.load(), 1U);
+  ASSERT_EQ(out.scans.size(), 4U);  // cuts at firings 56, 2056 and 4056 only
+  std::uint64_t total = 0;
+  for (const Scan& scan : out.scans) {
+    total += scan.points.size();
+    EXPECT_LT(scan.duration_ns, 101'000'000U);
+    for (std::size_t i = 1; i < scan.points.size(); ++i) {
+      EXPECT_LE(scan.points[i].time_offset_ns, scan.duration_ns + 48'000U) << scan.sequence << " point " << i;
+    }
+  }
+  EXPECT_EQ(total, stream.decoded_points);  // every point once
+  EXPECT_EQ(out.scans[1].duration_ns, 1999U * 48'000U);
+}
+
+// Device time that advances by less than a packet lasts (stamps closer together than the
+// firings they cover) would put a packet's first firings before the previous packet's last:
+// out of order in time. Such a packet is dropped like a duplicate.
+TEST(ScanAssembler, OverlappingPacketIsDropped) {
+  Stream stream;
+  Collector out;
+  ScanAssemblerConfig config;
+  config.emit_partial_scans = true;
+  ScanAssembler assembler(config, out.sink());
+  for (int p = 0; p < 20; ++p) assembler.push(stream.next(), stream.counters);
+  stream.stamp_us -= 200;  // the next packet's first firing 200 us before this one's end
+  assembler.push(stream.next(), stream.counters);
+  EXPECT_EQ(stream.counters.time_jump.load(), 1U);
+  stream.stamp_us += 200;
+  for (int p = 21; p < 400; ++p) assembler.push(stream.next(), stream.counters);
+  assembler.finish();
+  EXPECT_EQ(stream.counters.time_jump.load(), 1U);
+  for (const Scan& scan : out.scans) {
+    for (std::size_t i = 1; i < scan.points.size(); ++i) {
+      const LidarPoint& a = scan.points[i - 1];
+      const LidarPoint& b = scan.points[i];
+      if (a.packet != b.packet) {
+        EXPECT_LT(a.time_offset_ns, b.time_offset_ns) << scan.sequence << " point " << i;
+      }
+    }
   }
 }
 

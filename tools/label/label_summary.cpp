@@ -32,6 +32,10 @@ void LabelSummary::add(const std::string& name, std::span<const semantic::LabelW
       ++confusion_counts_[semantic::semantic_id(truth[i])][semantic::semantic_id(labels[i])];
     }
   }
+  for (std::size_t k = 0; k < semantic::kGroundKindCount; ++k) {
+    ground_kinds_[k].intersection += s.ground_kinds[k].intersection;
+    ground_kinds_[k].union_count += s.ground_kinds[k].union_count;
+  }
   if (per_scan_) fmt::print("{}: {}, {:.2f} ms\n", name, format_score(s), labeller_ms);
   precision_ += s.ground.precision_pct();
   recall_ += s.ground.recall_pct();
@@ -68,6 +72,11 @@ void LabelSummary::print() const {
                iou_scans_[c] ? iou_[c] / iou_scans_[c] : std::nan(""));
   }
   fmt::print(" | mIoU {:.1f}\n", miou_scans_ ? miou_ / miou_scans_ : std::nan(""));
+  fmt::print("ground kinds, IoU over all scored points:");
+  for (std::size_t k = 0; k < semantic::kGroundKindCount; ++k) {
+    fmt::print(" {} {:.1f}", semantic::to_string(static_cast<semantic::GroundKind>(k)), ground_kinds_[k].iou_pct());
+  }
+  fmt::print(" (road: truth road + parking + lane-marking)\n");
   if (!confusion_) return;
   fmt::print("confusion: truth class (points): predicted classes with at least 1 % of them\n");
   for (const auto& [truth, row] : confusion_counts_) {

@@ -26,7 +26,8 @@ class LabelSummary {
  private:
   bool per_scan_;
   bool confusion_;
-  std::map<std::uint16_t, std::map<std::uint16_t, std::size_t>> confusion_counts_;  ///< truth -> predicted
+  std::map<std::uint16_t, std::map<std::uint16_t, std::size_t>> confusion_counts_;  ///< truth -> predicted (--confusion)
+  std::array<semantic::ClassOverlap, semantic::kGroundKindCount> ground_kinds_{};  ///< pooled over scans
   std::map<std::uint16_t, std::size_t> counts_;
   std::size_t points_ = 0;
   std::vector<double> times_ms_;
