@@ -84,6 +84,21 @@ class Channel {
     }
   }
 
+  enum class Waited : std::uint8_t { kItem, kClosed, kInterrupted };
+  /// Waits for an item like pop_wait, but also returns (kInterrupted) once `interrupt` is set
+  /// and wake() has rung: another thread's request reaches a consumer that has no item to take.
+  Waited pop_wait_unless(T& out, const std::atomic<bool>& interrupt) {
+    for (;;) {
+      const std::uint32_t seen = pushed_bell_.load(std::memory_order_acquire);
+      if (try_pop(out)) return Waited::kItem;
+      if (closed_.load(std::memory_order_acquire)) return try_pop(out) ? Waited::kItem : Waited::kClosed;
+      if (interrupt.load(std::memory_order_acquire)) return Waited::kInterrupted;
+      pushed_bell_.wait(seen, std::memory_order_acquire);
+    }
+  }
+  /// Any thread: wakes a consumer waiting in pop_wait_unless so that it checks its flag.
+  void wake() { ring_bell(pushed_bell_); }
+
   ring::RingCounters counters() const { return ring_.counters(); }
   std::size_t size_approx() const { return ring_.size_approx(); }
 

@@ -4,6 +4,7 @@
 #include <ctime>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace saloam::pipeline {
 namespace {
@@ -220,10 +221,30 @@ void Pipeline::odometry_loop() {
   results_.close();
 }
 
+void Pipeline::request_map_snapshot() {
+  snapshot_requested_.store(true, std::memory_order_release);
+  to_mapping_.wake();
+}
+
+std::optional<std::vector<map::ExportedPoint>> Pipeline::take_map_snapshot() {
+  const std::lock_guard lock(snapshot_mutex_);
+  return std::exchange(snapshot_, std::nullopt);
+}
+
 void Pipeline::mapping_loop() {
   mapping::MappingInput input;
   mapping::MappingOutput out;
-  while (to_mapping_.pop_wait(input)) {
+  for (;;) {
+    const auto waited = to_mapping_.pop_wait_unless(input, snapshot_requested_);
+    // The copy is taken here, between two scans, so that it is one consistent map; the copy
+    // costs mapping a few milliseconds once per request (real time: its queue absorbs them).
+    if (snapshot_requested_.exchange(false, std::memory_order_acq_rel)) {
+      std::vector<map::ExportedPoint> points = map::collect_points(mapping_.map());
+      const std::lock_guard lock(snapshot_mutex_);
+      snapshot_ = std::move(points);
+    }
+    if (waited == Channel<mapping::MappingInput>::Waited::kClosed) break;
+    if (waited == Channel<mapping::MappingInput>::Waited::kInterrupted) continue;
     mapping_step(input, out);
     mapping_cpu_s_.store(thread_cpu_s(), std::memory_order_relaxed);
     mapped_.fetch_add(1, std::memory_order_acq_rel);

@@ -23,9 +23,12 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
+#include "core/map/map_export.hpp"
 #include "core/mapping/frame_to_map.hpp"
 #include "core/odometry/lidar_odometry.hpp"
 #include "core/pipeline/channel.hpp"
@@ -153,6 +156,13 @@ class Pipeline {
   /// The map, once join() has returned (the threads are stopped).
   const mapping::FrameToMap& mapping() const { return mapping_; }
 
+  /// Any thread, while running (the daemon's SIGUSR1): asks the mapping thread for a copy of
+  /// the map, taken between two scans (at once when mapping is idle). Never waits.
+  void request_map_snapshot();
+  /// The copy once taken (then cleared); nullopt before. Never waits on the mapping thread
+  /// for longer than it takes to move a vector.
+  std::optional<std::vector<map::ExportedPoint>> take_map_snapshot();
+
  private:
   void odometry_loop();
   void mapping_loop();
@@ -182,6 +192,9 @@ class Pipeline {
   std::atomic<double> odometry_cpu_s_{0.0};
   std::atomic<double> mapping_cpu_s_{0.0};
   std::atomic<bool> finished_{false};
+  std::atomic<bool> snapshot_requested_{false};
+  std::mutex snapshot_mutex_;  // guards snapshot_ (held only to move it in or out)
+  std::optional<std::vector<map::ExportedPoint>> snapshot_;
   bool joined_ = false;
   std::thread odometry_thread_;
   std::thread mapping_thread_;

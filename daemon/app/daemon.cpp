@@ -167,9 +167,19 @@ void Daemon::supervise() {
       break;
     }
     if (signal == DaemonSignal::kSaveMap) {
-      // core/pipeline hands out its map only once mapping has stopped (no snapshot while running).
-      spdlog::warn("SIGUSR1: the map cannot be read while mapping runs; it is saved at shutdown when "
-                   "map.save_on_shutdown is true ({})", config_.map.save_on_shutdown ? "it is" : "it is not");
+      if (config_.method.mapping_enabled) {
+        // The mapping thread copies its map between two scans; written below once ready.
+        pipeline_->request_map_snapshot();
+        map_save_pending_ = true;
+      } else {
+        spdlog::warn("SIGUSR1: no map to save (mapping.enabled is false)");
+      }
+    }
+    if (map_save_pending_) {
+      if (auto points = pipeline_->take_map_snapshot()) {
+        map_save_pending_ = false;
+        save_map("SIGUSR1", &*points);
+      }
     }
     tick(monotonic_ns());
     if (const auto error = receiver_->error()) {
@@ -344,12 +354,13 @@ std::vector<supervisor::StageProbe> Daemon::probes() const {
   };
 }
 
-void Daemon::save_map(const char* why) {
+void Daemon::save_map(const char* why, const std::vector<map::ExportedPoint>* snapshot) {
   const char* state = std::getenv("STATE_DIRECTORY");  // systemd's StateDirectory=
   std::filesystem::path path = config_.map.path;
   if (path.is_relative() && state != nullptr) path = std::filesystem::path(state) / path;
   try {
-    const MapExportSummary summary = export_map(*pipeline_, path, config_.map.format);
+    const MapExportSummary summary = snapshot != nullptr ? export_map(*snapshot, path, config_.map.format)
+                                                         : export_map(*pipeline_, path, config_.map.format);
     spdlog::info("{}: map saved to {} ({} points, {:.0f} ms)", why, path.string(), summary.points, summary.elapsed_ms);
   } catch (const std::exception& e) {
     spdlog::error("{}: map not saved: {}", why, e.what());

@@ -67,7 +67,8 @@ class Daemon {
   void report_status(std::int64_t now_ns, bool periodic, bool changed);
   void warn_on_counters();
   void shutdown(const std::string& reason);
-  void save_map(const char* why);
+  /// Writes the snapshot given, or else the joined pipeline's map.
+  void save_map(const char* why, const std::vector<map::ExportedPoint>* snapshot = nullptr);
   /// Stalls (logged on change) and the watchdog ping.
   void check_progress(std::int64_t now_ns);
   void log_run_latency() const;
@@ -115,6 +116,7 @@ class Daemon {
   std::vector<ThreadCpu> thread_cpu_;  // at the last periodic report (threads may be gone at exit)
   int exit_status_ = 0;
   bool stopped_ = false;
+  bool map_save_pending_ = false;  // SIGUSR1 asked for a snapshot that is not written yet
 };
 
 }  // namespace saloam::app

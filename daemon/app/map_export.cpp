@@ -9,8 +9,12 @@ namespace saloam::app {
 
 MapExportSummary export_map(const pipeline::Pipeline& pipeline, const std::filesystem::path& path,
                             settings::MapFormatChoice format) {
+  return export_map(map::collect_points(pipeline.mapping().map()), path, format);
+}
+
+MapExportSummary export_map(const std::vector<map::ExportedPoint>& points, const std::filesystem::path& path,
+                            settings::MapFormatChoice format) {
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<map::ExportedPoint> points = map::collect_points(pipeline.mapping().map());
   const map::MapFormat file_format = format == settings::MapFormatChoice::kPly ? map::MapFormat::kPly : map::MapFormat::kPcd;
   write_atomically(path, [&](const std::filesystem::path& temporary) { map::write_map(points, temporary, file_format); });
   MapExportSummary summary;

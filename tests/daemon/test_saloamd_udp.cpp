@@ -1,7 +1,8 @@
 // End to end on loopback: saloam-replay sends a capture as the sensor would -> saloamd (live
 // UDP source) -> saloam-listen checks every pose and status datagram (CRC, sequence). Then
-// SIGTERM: saloamd stops within a second, reports as many poses as were received, and saves
-// mapping's map (map.save_on_shutdown) as a PCD that core/map reads back.
+// SIGUSR1 saves mapping's map while saloamd runs; SIGTERM: saloamd stops within a second,
+// reports as many poses as were received, and saves the map again (map.save_on_shutdown) as a
+// PCD that core/map reads back.
 
 #include <gtest/gtest.h>
 
@@ -52,6 +53,12 @@ TEST(SaloamdUdp, ReplayThroughTheDaemonToTheListener) {
   ASSERT_TRUE(daemon.wait_for_stderr("sensor lost", 5s)) << daemon.err();  // 200 ms after the last packet
   std::this_thread::sleep_for(600ms);  // the last scan closes by stall; held poses follow
 
+  // SIGUSR1 while running (mapping idle, the sensor gone): the map is saved without stopping.
+  daemon.signal(SIGUSR1);
+  ASSERT_TRUE(daemon.wait_for_stderr("SIGUSR1: map saved to " + map_file.string(), 5s)) << daemon.err();
+  const std::size_t usr1_points = map::read_map(map_file).size();
+  EXPECT_GT(usr1_points, 0U);
+
   const auto stop_begin = std::chrono::steady_clock::now();
   daemon.signal(SIGTERM);
   const int daemon_status = daemon.wait(5s);
@@ -81,7 +88,7 @@ TEST(SaloamdUdp, ReplayThroughTheDaemonToTheListener) {
   EXPECT_GE(published, scans / 2) << log;
   EXPECT_EQ(number_after(log, "stopped in [0-9]+ ms: "), written.packets) << "every packet received";
   EXPECT_NE(log.find("shutdown: map saved to " + map_file.string()), std::string::npos) << log;
-  EXPECT_GT(map::read_map(map_file).size(), 0U);
+  EXPECT_GE(map::read_map(map_file).size(), usr1_points);  // scans still queued may be mapped after it
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
     EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << "temporary file left: " << entry.path();
   }

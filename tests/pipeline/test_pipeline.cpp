@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <numbers>
 #include <string>
 #include <string_view>
@@ -307,6 +308,60 @@ TEST(Pipeline, LabelSourceLabelsScansPushedWithoutLabels) {
   EXPECT_EQ(failing_stats.label_failures, 1U);
   EXPECT_NE(failing.back().pose.status & kPoseValid, 0U);
   EXPECT_LT((failing.back().pose.T_world_lidar.translation() - pushed.back().pose.T_world_lidar.translation()).norm(), 0.1);
+}
+
+// The daemon's SIGUSR1: a map snapshot asked for while the pipeline runs is taken by the
+// mapping thread between two scans, and at once while mapping waits for a scan. Taken idle
+// after the last scan, it is exactly the map the joined pipeline holds.
+TEST(Pipeline, MapSnapshotWhileRunningAndWhileIdle) {
+  test::Scene scene = test::Scene::street(40.0, 42);
+  test::Sensor sensor;
+  Pipeline pipeline(synthetic_config());
+  EXPECT_FALSE(pipeline.take_map_snapshot().has_value());
+  ScanResult result;
+  ScanInput input;
+  const auto push_scan = [&](int k) {
+    const double t = 0.1 * k;
+    test::RenderedScan rendered = test::render(scene, test::drive_pose(t, kSpeed, kYawRate), t, sensor, static_cast<std::uint64_t>(k));
+    input.scan = std::move(rendered.scan);
+    input.labels = std::move(rendered.without_motion);
+    input.label_kind = preprocess::LabelKind::kWithoutMotion;
+    pipeline.push(input);
+    while (pipeline.try_pop(result)) {
+    }
+  };
+  const auto wait_for_snapshot = [&] {
+    for (int i = 0; i < 1000; ++i) {
+      if (auto points = pipeline.take_map_snapshot()) return points;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return std::optional<std::vector<map::ExportedPoint>>{};
+  };
+  for (int k = 0; k < 4; ++k) push_scan(k);
+  pipeline.request_map_snapshot();  // mapping busy or about to wait: served either way
+  for (int k = 4; k < 6; ++k) push_scan(k);
+  const auto running = wait_for_snapshot();
+  ASSERT_TRUE(running.has_value()) << "no snapshot within 10 s while scans were arriving";
+  EXPECT_GT(running->size(), 0U);
+
+  while (pipeline.stats().mapped < 6) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  pipeline.request_map_snapshot();  // mapping idle, waiting for a scan that does not come
+  const auto idle = wait_for_snapshot();
+  ASSERT_TRUE(idle.has_value()) << "an idle mapping thread did not take the snapshot";
+  EXPECT_FALSE(pipeline.take_map_snapshot().has_value()) << "a snapshot is handed over once";
+  pipeline.finish();
+  while (pipeline.pop(result)) {
+  }
+  pipeline.join();
+  const std::vector<map::ExportedPoint> final_map = map::collect_points(pipeline.mapping().map());
+  ASSERT_EQ(idle->size(), final_map.size());
+  EXPECT_GE(idle->size(), running->size());
+  for (std::size_t i = 0; i < final_map.size(); ++i) {
+    ASSERT_EQ((*idle)[i].point.x_m, final_map[i].point.x_m) << i;
+    ASSERT_EQ((*idle)[i].point.y_m, final_map[i].point.y_m) << i;
+    ASSERT_EQ((*idle)[i].point.z_m, final_map[i].point.z_m) << i;
+    ASSERT_EQ((*idle)[i].point.stability, final_map[i].point.stability) << i;
+  }
 }
 
 TEST(Pipeline, RefusesAResultQueueTooSmallForLockstep) {
