@@ -9,6 +9,7 @@
 #include "core/odometry/se3.hpp"
 #include "core/residuals/edge_residual.hpp"
 #include "core/residuals/plane_residual.hpp"
+#include "core/residuals/solver_options.hpp"
 
 namespace saloam::mapping {
 namespace {
@@ -260,14 +261,10 @@ void FrameToMap::solve(Eigen::Isometry3d& T_world_lidar, bool semantic, MappingO
     if (found < config_.warn_below_correspondences) out.status |= kMappingFewCorrespondences;
 
     stage = Clock::now();
-    ceres::Solver::Options options;
     // Thousands of residuals, 6 unknowns: the normal equations are 6 x 6 and well conditioned
     // (rotations and translations of the scan against metres of structure).
-    options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-    options.max_num_iterations = static_cast<int>(config_.iterations_per_round);
-    options.num_threads = 1;  // deterministic
-    options.minimizer_progress_to_stdout = false;
-    options.logging_type = ceres::SILENT;
+    const ceres::Solver::Options options =
+        residuals::quiet_deterministic_options(ceres::DENSE_NORMAL_CHOLESKY, config_.iterations_per_round);
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);
     out.timings.solve_ms += elapsed_ms(stage);

@@ -4,10 +4,12 @@
 #include <string_view>
 #include <utility>
 
+#include "core/pose/flag_names.hpp"
+
 namespace saloam::mapping {
 
 std::string describe_mapping_status(std::uint32_t status) {
-  static constexpr std::array<std::pair<std::uint32_t, std::string_view>, 8> kNames{{
+  static constexpr std::array<FlagName, 8> kNames{{
       {kMappingFirstScan, "first-scan"},
       {kMappingSkipped, "skipped"},
       {kMappingMapTooSmall, "map-too-small"},
@@ -17,13 +19,7 @@ std::string describe_mapping_status(std::uint32_t status) {
       {kMappingDegenerate, "degenerate"},
       {kMappingNotInserted, "not-inserted"},
   }};
-  std::string text;
-  for (const auto& [bit, name] : kNames) {
-    if ((status & bit) == 0) continue;
-    if (!text.empty()) text += '|';
-    text += name;
-  }
-  return text.empty() ? "ok" : text;
+  return flag_names(status, kNames);
 }
 
 }  // namespace saloam::mapping

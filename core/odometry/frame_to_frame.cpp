@@ -9,6 +9,7 @@
 #include "core/odometry/se3.hpp"
 #include "core/residuals/edge_residual.hpp"
 #include "core/residuals/plane_residual.hpp"
+#include "core/residuals/solver_options.hpp"
 
 namespace saloam::odometry {
 namespace {
@@ -191,12 +192,8 @@ void FrameToFrame::associate_and_solve(const features::FeatureSet& query, bool p
     if (counts.total() < config_.warn_below_correspondences) out.status |= kOdometryFewCorrespondences;
 
     const auto solve_start = Clock::now();
-    ceres::Solver::Options options;
-    options.linear_solver_type = ceres::DENSE_QR;
-    options.max_num_iterations = static_cast<int>(config_.iterations_per_round);
-    options.num_threads = 1;  // deterministic
-    options.minimizer_progress_to_stdout = false;
-    options.logging_type = ceres::SILENT;
+    const ceres::Solver::Options options =
+        residuals::quiet_deterministic_options(ceres::DENSE_QR, config_.iterations_per_round);
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);
     out.timings.solve_ms += elapsed_ms(solve_start);

@@ -3,10 +3,12 @@
 #include <array>
 #include <utility>
 
+#include "core/pose/flag_names.hpp"
+
 namespace saloam::odometry {
 
 std::string describe_status(std::uint32_t status) {
-  static constexpr std::array<std::pair<std::uint32_t, const char*>, 10> kNames{{
+  static constexpr std::array<FlagName, 10> kNames{{
       {kOdometryFirstScan, "first-scan"},
       {kOdometryEmptyScan, "empty-scan"},
       {kOdometryLabelMismatch, "label-mismatch"},
@@ -18,13 +20,7 @@ std::string describe_status(std::uint32_t status) {
       {kOdometrySolverFailed, "solver-failed"},
       {kOdometryPredicted, "predicted"},
   }};
-  std::string text;
-  for (const auto& [bit, name] : kNames) {
-    if ((status & bit) == 0) continue;
-    if (!text.empty()) text += '|';
-    text += name;
-  }
-  return text.empty() ? "ok" : text;
+  return flag_names(status, kNames);
 }
 
 void OdometryCounters::add(std::uint32_t status) {
