@@ -1,5 +1,7 @@
 #include "core/pipeline/pipeline.hpp"
 
+#include <pthread.h>
+
 #include <chrono>
 #include <ctime>
 #include <stdexcept>
@@ -14,6 +16,10 @@ using Clock = std::chrono::steady_clock;
 double elapsed_ms(Clock::time_point since) {
   return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
 }
+
+// A name for top and /proc/<pid>/task/*/comm (at most 15 characters), so that saloamd's
+// per-thread CPU report tells odometry from mapping.
+void name_this_thread(const char* name) { pthread_setname_np(pthread_self(), name); }
 
 double thread_cpu_s() {
   timespec t{};
@@ -57,8 +63,14 @@ Pipeline::Pipeline(PipelineConfig config, std::unique_ptr<semantic::LabelSource>
       to_mapping_(config.mapping_capacity, policy_for(config.mode)),
       results_(config.result_capacity, policy_for(config.mode)),
       mapping_reports_(2 * config.result_capacity, ring::FullPolicy::kDropOldest) {
-  mapping_thread_ = std::thread([this] { mapping_loop(); });
-  odometry_thread_ = std::thread([this] { odometry_loop(); });
+  mapping_thread_ = std::thread([this] {
+    name_this_thread("saloam-mapping");
+    mapping_loop();
+  });
+  odometry_thread_ = std::thread([this] {
+    name_this_thread("saloam-odometry");
+    odometry_loop();
+  });
 }
 
 Pipeline::~Pipeline() { join(); }

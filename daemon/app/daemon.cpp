@@ -101,10 +101,7 @@ Daemon::Daemon(settings::DaemonConfig config)
   }
   if (c.can_enabled) can_ = std::make_unique<can::CanPublisher>(c.can);
 
-  // Threads inherit the creating thread's name: the pipeline's threads are "saloam-pipeline".
-  name_this_thread("saloam-pipeline");
-  pipeline_ = std::make_unique<pipeline::Pipeline>(pipeline_config(c, mode_));
-  name_this_thread("saloamd");
+  pipeline_ = std::make_unique<pipeline::Pipeline>(pipeline_config(c, mode_));  // names its threads
 
   ReceiverConfig receiver;
   receiver.read_timeout = std::chrono::milliseconds(c.input.read_timeout_ms);
