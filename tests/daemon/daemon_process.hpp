@@ -1,29 +1,17 @@
 #pragma once
-// Runs a project executable (saloamd, saloam-replay, saloam-listen) as a child process for the
-// daemon's tests: extra environment variables (NOTIFY_SOCKET, WATCHDOG_USEC), signals, a timed
-// wait (SIGTERM -> exit within 1 s), stdout/stderr in files of the test's folder.
+// The daemon's tests' processes (tests/support/child_process.hpp: saloamd, saloam-replay,
+// saloam-listen), their folder below the build tree, and free loopback ports.
 
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/socket.h>
-#include <sys/wait.h>
 #include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
-#include <chrono>
+#include <cstdint>
 #include <filesystem>
-#include <fstream>
-#include <map>
-#include <sstream>
-#include <stdexcept>
 #include <string>
-#include <thread>
-#include <vector>
 
+#include "tests/support/child_process.hpp"
 #include "tests/support/test_data.hpp"
-
-extern char** environ;
 
 namespace saloam::test {
 
@@ -33,13 +21,6 @@ inline std::filesystem::path test_folder(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
-}
-
-inline std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 /// A UDP port that was free a moment ago (the kernel's choice for port 0).
@@ -54,83 +35,5 @@ inline std::uint16_t free_udp_port() {
   ::close(fd);
   return ntohs(address.sin_port);
 }
-
-class Process {
- public:
-  Process(const std::filesystem::path& executable, const std::vector<std::string>& args,
-          const std::filesystem::path& folder, const std::string& name,
-          const std::map<std::string, std::string>& extra_env = {})
-      : stdout_(folder / (name + ".stdout")), stderr_(folder / (name + ".stderr")) {
-    std::vector<std::string> argv_text = {executable.string()};
-    argv_text.insert(argv_text.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : argv_text) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    std::vector<std::string> env_text;
-    for (char** e = environ; *e != nullptr; ++e) {
-      const std::string entry(*e);
-      if (!extra_env.contains(entry.substr(0, entry.find('=')))) env_text.push_back(entry);
-    }
-    for (const auto& [key, value] : extra_env) env_text.push_back(key + "=" + value);
-    std::vector<char*> envp;
-    for (auto& e : env_text) envp.push_back(e.data());
-    envp.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, stdout_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int rc = posix_spawn(&pid_, executable.c_str(), &actions, nullptr, argv.data(), envp.data());
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) throw std::runtime_error("cannot start " + executable.string());
-  }
-  ~Process() {
-    if (!exited_) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  Process(const Process&) = delete;
-  Process& operator=(const Process&) = delete;
-
-  pid_t pid() const { return pid_; }
-  void signal(int number) { ::kill(pid_, number); }
-  bool exited() {
-    if (!exited_ && ::waitpid(pid_, &status_, WNOHANG) == pid_) exited_ = true;
-    return exited_;
-  }
-  /// Exit code, or -1 after killing it at `limit` (or when it died of a signal).
-  int wait(std::chrono::milliseconds limit) {
-    const auto deadline = std::chrono::steady_clock::now() + limit;
-    while (!exited()) {
-      if (std::chrono::steady_clock::now() > deadline) {
-        ::kill(pid_, SIGKILL);
-        ::waitpid(pid_, &status_, 0);
-        exited_ = true;
-        return -1;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    return WIFEXITED(status_) ? WEXITSTATUS(status_) : -1;
-  }
-  std::string out() const { return read_text(stdout_); }
-  std::string err() const { return read_text(stderr_); }
-  /// Polls stderr until it contains `text` or `limit` passes.
-  bool wait_for_stderr(const std::string& text, std::chrono::milliseconds limit) {
-    const auto deadline = std::chrono::steady_clock::now() + limit;
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (err().find(text) != std::string::npos) return true;
-      if (exited()) return err().find(text) != std::string::npos;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return false;
-  }
-
- private:
-  std::filesystem::path stdout_;
-  std::filesystem::path stderr_;
-  pid_t pid_ = -1;
-  int status_ = 0;
-  bool exited_ = false;
-};
 
 }  // namespace saloam::test

@@ -9,8 +9,8 @@
 
 #include <fmt/format.h>
 
-#include "tests/source/child_process.hpp"
 #include "tests/source/source_fixtures.hpp"
+#include "tests/support/child_process.hpp"
 #include "tests/support/test_data.hpp"
 
 namespace saloam::source {
@@ -52,7 +52,7 @@ std::string read_file(const std::filesystem::path& path) {
 
 class DecodeTool : public ::testing::Test {
  protected:
-  test::RunResult decode(const std::string& pcap, const std::string& model, const std::string& calib,
+  saloam::test::RunResult decode(const std::string& pcap, const std::string& model, const std::string& calib,
                          const std::string& format, const std::filesystem::path& out,
                          const std::vector<std::string>& extra = {}) {
     const auto pcap_path = saloam::test::data_file(pcap);
@@ -61,7 +61,7 @@ class DecodeTool : public ::testing::Test {
     std::vector<std::string> args{"--pcap", pcap_path.string(), "--model",  model,
                                   "--calib", calib_path.string(), "--format", format, "--out", out.string()};
     args.insert(args.end(), extra.begin(), extra.end());
-    return test::run_tool(saloam::test::bin_file("saloam-decode"), args, dir_.path());
+    return saloam::test::run_tool(saloam::test::bin_file("saloam-decode"), args, dir_.path());
   }
   test::ScratchDir dir_;
 };
@@ -187,11 +187,11 @@ TEST_F(DecodeTool, BadInputFailsWithAClearMessage) {
       {{"--pcap", p, "--calib", c}, "--model is required"},
   };
   for (const Case& k : cases) {
-    const auto result = test::run_tool(saloam::test::bin_file("saloam-decode"), k.args, dir_.path());
+    const auto result = saloam::test::run_tool(saloam::test::bin_file("saloam-decode"), k.args, dir_.path());
     EXPECT_NE(result.exit_code, 0) << k.message;
     EXPECT_NE(result.err.find(k.message), std::string::npos) << "expected '" << k.message << "' in: " << result.err;
   }
-  const auto help = test::run_tool(saloam::test::bin_file("saloam-decode"), {"--help"}, dir_.path());
+  const auto help = saloam::test::run_tool(saloam::test::bin_file("saloam-decode"), {"--help"}, dir_.path());
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.out.find("--format"), std::string::npos);
 }

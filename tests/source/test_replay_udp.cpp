@@ -6,8 +6,8 @@
 #include "drivers/source/pcap_source.hpp"
 #include "drivers/source/pcap_writer.hpp"
 #include "drivers/source/udp_source.hpp"
-#include "tests/source/child_process.hpp"
 #include "tests/source/source_fixtures.hpp"
+#include "tests/support/child_process.hpp"
 #include "tests/support/test_data.hpp"
 
 namespace saloam::source {
@@ -55,7 +55,7 @@ Received replay_into_udp(const std::filesystem::path& pcap, const std::vector<st
   UdpSource source(config, counters);
   std::vector<std::string> args = {"--pcap", pcap.string(), "--to", format_endpoint(source.local_endpoint()), "--quiet"};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
-  test::ChildProcess replay(saloam::test::bin_file("saloam-replay"), args, dir.path());
+  saloam::test::Process replay(saloam::test::bin_file("saloam-replay"), args, dir.path(), "replay");
   Received received;
   velodyne::RawPacket packet;
   // Read until the tool has exited and the socket stayed quiet for a while.
@@ -68,8 +68,8 @@ Received replay_into_udp(const std::filesystem::path& pcap, const std::vector<st
       break;
     }
   }
-  received.exit_code = replay.wait();
-  received.err = replay.stderr_text();
+  received.exit_code = replay.wait(60s);
+  received.err = replay.err();
   received.stats = source.stats();
   return received;
 }
@@ -152,11 +152,11 @@ TEST(ReplayUdp, BadInputFailsWithAClearMessage) {
       {{}, "--pcap is required"},
   };
   for (const Case& c : cases) {
-    const auto result = test::run_tool(tool, c.args, dir.path());
+    const auto result = saloam::test::run_tool(tool, c.args, dir.path());
     EXPECT_NE(result.exit_code, 0) << c.message;
     EXPECT_NE(result.err.find(c.message), std::string::npos) << "expected '" << c.message << "' in: " << result.err;
   }
-  const auto help = test::run_tool(tool, {"--help"}, dir.path());
+  const auto help = saloam::test::run_tool(tool, {"--help"}, dir.path());
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.out.find("--rate"), std::string::npos);
 }
