@@ -5,17 +5,8 @@
 set -u
 ip link set lo up || { echo "lo up failed"; exit 20; }
 echo 8388608 > /proc/sys/net/core/rmem_max
-candump -L -r 4194304 vcan0 > /tmp/vcan0.log &
-dump0=$!
-candump -L -r 4194304 vcan1 > /tmp/vcan1.log &
-dump1=$!
-tries=0
-while [ "$(grep -cE '^ +vcan[01] +[0-9a-fA-F]+ ' /proc/net/can/rcvlist_all)" -lt 2 ]; do
-  tries=$((tries + 1))
-  [ "$tries" -gt 400 ] && { echo "candump did not bind"; exit 21; }
-  sleep 0.05
-done
-echo "candump ready on vcan0 and vcan1"
+. /guest_lib.sh
+start_candumps || exit 21
 
 # Waits until FILE contains TEXT (at most 20 s).
 wait_for() {

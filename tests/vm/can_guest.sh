@@ -11,19 +11,8 @@ ip link add dev vcan3 type vcan && ip link set up vcan3 &&
 # bytes of receive buffer, so the default 208 KiB holds about 277 of them while candump waits
 # for the CPU: give candump 4 MiB.
 echo 4194304 > /proc/sys/net/core/rmem_max
-candump -L -r 4194304 vcan0 > /tmp/vcan0.log &
-dump0=$!
-candump -L -r 4194304 vcan1 > /tmp/vcan1.log &
-dump1=$!
-# A receiver is bound when rcvlist_all has a real entry line for its interface (VCAN-QEMU.md
-# trap 1: "(vcan0: no entry)" is always there).
-tries=0
-while [ "$(grep -cE '^ +vcan[01] +[0-9a-fA-F]+ ' /proc/net/can/rcvlist_all)" -lt 2 ]; do
-  tries=$((tries + 1))
-  [ "$tries" -gt 400 ] && { echo "candump did not bind"; cat /proc/net/can/rcvlist_all; exit 12; }
-  sleep 0.05
-done
-echo "candump ready on vcan0 and vcan1"
+. /guest_lib.sh
+start_candumps || exit 12
 
 /usr/local/bin/can_vm_guest --gtest_color=no
 rc=$?

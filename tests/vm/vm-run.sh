@@ -117,6 +117,7 @@ run=$work/run-${run_name:-$(basename "$script" .sh)}
 rm -rf "$run" && mkdir -p "$run/root/bin" "$run/out"
 cp "$here/init.sh" "$run/root/init" && chmod +x "$run/root/init"
 cp "$script" "$run/root/guest.sh"
+cp "$here/guest_lib.sh" "$run/root/guest_lib.sh"
 for bin in "${bins[@]}"; do
   [ -x "$bin" ] || { echo "vm-run: --bin '$bin' is not an executable" >&2; exit 2; }
   add_with_libs "$run/root" "$bin" "/usr/local/bin/$(basename "$bin")"
