@@ -12,17 +12,13 @@
 #include "drivers/can/pose_frames.hpp"
 #include "core/trajectory/tum_io.hpp"
 #include "tests/can/scripted_poses.hpp"
+#include "tests/support/child_process.hpp"
 #include "tests/support/test_data.hpp"
 
 namespace saloam::can {
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string output;
-};
-
-Result listen(const std::string& name, const std::vector<std::string>& lines, const std::string& extra = "") {
+test::ShellResult listen(const std::string& name, const std::vector<std::string>& lines, const std::string& extra = "") {
   const auto dir = test::env_path("SALOAM_BUILD_DIR") / "tests" / "can" / "listen";
   std::filesystem::create_directories(dir);
   const auto log = dir / (name + ".log");
@@ -31,14 +27,8 @@ Result listen(const std::string& name, const std::vector<std::string>& lines, co
     for (const auto& l : lines) text += l + "\n";
     return text;
   }();
-  Result result;
-  std::FILE* pipe = ::popen((test::bin_file("saloam-listen").string() + " --candump " + log.string() +
-                             " --strict --quiet " + extra + " 2>&1").c_str(), "r");
-  char buffer[512];
-  while (std::fgets(buffer, sizeof(buffer), pipe)) result.output += buffer;
-  const int status = ::pclose(pipe);
-  result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
+  return test::run_shell(test::bin_file("saloam-listen").string() + " --candump " + log.string() + " --strict --quiet " +
+                         extra);
 }
 
 std::vector<std::string> classic_log(int poses) {
@@ -51,7 +41,7 @@ std::vector<std::string> classic_log(int poses) {
   return lines;
 }
 
-std::string summary(const Result& r) {
+std::string summary(const test::ShellResult& r) {
   const auto at = r.output.find("summary:");
   return at == std::string::npos ? r.output : r.output.substr(at, r.output.find('\n', at) - at);
 }

@@ -14,6 +14,7 @@
 #include "core/eval/evaluation.hpp"
 #include "core/trajectory/kitti_io.hpp"
 #include "core/trajectory/tum_io.hpp"
+#include "tests/support/child_process.hpp"
 #include "tests/support/test_data.hpp"
 
 namespace saloam::eval {
@@ -22,21 +23,10 @@ namespace {
 using nlohmann::json;
 using trajectory::Trajectory;
 
-struct ToolRun {
-  int exit_code = -1;
-  std::string output;  ///< stdout and stderr
-};
+using ToolRun = test::ShellResult;
 
 ToolRun run_tool(const std::string& arguments) {
-  const std::string command = fmt::format("'{}' {} 2>&1", test::bin_file("saloam-eval").string(), arguments);
-  ToolRun run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return run;
-  char buffer[4096];
-  while (const std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) run.output.append(buffer, n);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
+  return test::run_shell(fmt::format("'{}' {}", test::bin_file("saloam-eval").string(), arguments));
 }
 
 // Width and height from a PNG's IHDR chunk (bytes 16..23, big endian); 0 x 0 if not a PNG.
@@ -92,7 +82,7 @@ TEST_F(EvalTool, WritesTableJsonAndPlot) {
       run_tool(fmt::format("--ref {} --est {} --align se3 --rpe-delta 10 --all-pairs --json {} --plot {} "
                            "--plot-size 900x500",
                            path("gt.txt"), path("est.txt"), path("out.json"), path("out.png")));
-  ASSERT_EQ(run.exit_code, 0) << run.output;
+  ASSERT_EQ(run.status, 0) << run.output;
   for (const char* part : {"APE translation (m)", "RPE rotation (deg)", "KITTI relative error", "t_err"}) {
     EXPECT_NE(run.output.find(part), std::string::npos) << part << "\n" << run.output;
   }
@@ -140,20 +130,20 @@ TEST_F(EvalTool, ConvertsFramesAndAssociatesTumByTime) {
   trajectory::write_tum(trajectory::to_frame(est_, trajectory::SensorFrame::kLidar, T_cam_lidar), dir_ / "est.tum");
 
   ToolRun run = run_tool(fmt::format("--ref {} --est {} --json {}", path("gt.txt"), path("est.tum"), path("out.json")));
-  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.status, 0);
   EXPECT_NE(run.output.find("--calib"), std::string::npos) << run.output;
   // Without the reference's times.txt only index association is possible (auto picks it) ...
   run = run_tool(fmt::format("--ref {} --est {} --calib {}", path("gt.txt"), path("est.tum"), path("calib.txt")));
-  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(run.status, 0) << run.output;
   EXPECT_NE(run.output.find("by index"), std::string::npos) << run.output;
   run = run_tool(
       fmt::format("--ref {} --est {} --calib {} --associate time", path("gt.txt"), path("est.tum"), path("calib.txt")));
-  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.status, 1);
   EXPECT_NE(run.output.find("times.txt"), std::string::npos) << run.output;
   // ... with it, auto associates by time.
   run = run_tool(fmt::format("--ref {} --ref-times {} --est {} --calib {} --json {}", path("gt.txt"), path("times.txt"),
                              path("est.tum"), path("calib.txt"), path("out.json")));
-  ASSERT_EQ(run.exit_code, 0) << run.output;
+  ASSERT_EQ(run.status, 0) << run.output;
   std::ifstream json_file(dir_ / "out.json");
   const json out = json::parse(json_file);
   EXPECT_EQ(out["association"]["method"], "time");
@@ -169,36 +159,36 @@ TEST_F(EvalTool, ConvertsFramesAndAssociatesTumByTime) {
 }
 
 TEST_F(EvalTool, RefusesBadInputWithAReason) {
-  EXPECT_EQ(run_tool("--help").exit_code, 0);
+  EXPECT_EQ(run_tool("--help").status, 0);
   EXPECT_NE(run_tool("--help").output.find("--rpe-unit"), std::string::npos);
-  EXPECT_NE(run_tool(fmt::format("--est {}", path("est.txt"))).exit_code, 0);  // no --ref
+  EXPECT_NE(run_tool(fmt::format("--est {}", path("est.txt"))).status, 0);  // no --ref
   std::ofstream(dir_ / "bad.txt") << "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 0 0 1 0 0 0 0 1\n";
   ToolRun run = run_tool(fmt::format("--ref {} --est {}", path("gt.txt"), path("bad.txt")));
-  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.status, 1);
   EXPECT_NE(run.output.find("bad.txt:2"), std::string::npos) << run.output;
   run = run_tool(fmt::format("--ref {} --est {} --format kitti", path("gt.txt"), path("bad.txt")));
   EXPECT_NE(run.output.find("found 11"), std::string::npos) << run.output;
   std::ofstream(dir_ / "short.txt") << "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 0 0 1 0 0 0 0 1 0\n";
   run = run_tool(fmt::format("--ref {} --est {}", path("gt.txt"), path("short.txt")));
-  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.status, 1);
   EXPECT_NE(run.output.find("as many estimated as reference poses"), std::string::npos) << run.output;
   run = run_tool(fmt::format("--ref {} --est {} --rpe-delta 5000 --rpe-unit m", path("gt.txt"), path("est.txt")));
-  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.status, 1);
   EXPECT_NE(run.output.find("no pose pairs"), std::string::npos) << run.output;
   run = run_tool(fmt::format("--ref {} --est {} --align bogus", path("gt.txt"), path("est.txt")));
-  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.status, 0);
   // A malformed or unusable --plot-size is refused by name, before any file is written.
   for (const char* size : {"900x500junk", "0x0", "-900x500", "900", "100000x500"}) {
     run = run_tool(fmt::format("--ref {} --est {} --plot {} --plot-size {}", path("gt.txt"), path("est.txt"),
                                path("bad.png"), size));
-    EXPECT_EQ(run.exit_code, 1) << size << "\n" << run.output;
+    EXPECT_EQ(run.status, 1) << size << "\n" << run.output;
     EXPECT_NE(run.output.find("--plot-size"), std::string::npos) << size << "\n" << run.output;
     EXPECT_FALSE(std::filesystem::exists(dir_ / "bad.png")) << size;
   }
   // A JSON that cannot be written (full disk) is an error, not a silent loss.
   if (std::filesystem::exists("/dev/full")) {
     run = run_tool(fmt::format("--ref {} --est {} --json /dev/full", path("gt.txt"), path("est.txt")));
-    EXPECT_EQ(run.exit_code, 1) << run.output;
+    EXPECT_EQ(run.status, 1) << run.output;
     EXPECT_NE(run.output.find("cannot write the JSON"), std::string::npos) << run.output;
   }
 }
@@ -208,7 +198,7 @@ TEST_F(EvalTool, RealKittiSeq00) {
   SALOAM_REQUIRE_DATA(orb, "kitti_odometry_seq00_trajectories/KITTI_00_ORB.txt");
   const ToolRun run = run_tool(
       fmt::format("--ref '{}' --est '{}' --align sim3 --json {}", gt.string(), orb.string(), path("orb.json")));
-  ASSERT_EQ(run.exit_code, 0) << run.output;
+  ASSERT_EQ(run.status, 0) << run.output;
   std::ifstream json_file(dir_ / "orb.json");
   const json out = json::parse(json_file);
   EXPECT_EQ(out["reference"]["poses"].get<std::size_t>(), 4541U);

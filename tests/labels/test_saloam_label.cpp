@@ -12,6 +12,7 @@
 
 #include "core/kitti/kitti_scan.hpp"
 #include "core/semantic/label_sidecar.hpp"
+#include "tests/support/child_process.hpp"
 #include "tests/support/test_data.hpp"
 
 namespace saloam {
@@ -19,10 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct ToolRun {
-  int exit_code = -1;
-  std::string output;  ///< stdout and stderr
-};
+using ToolRun = test::ShellResult;
 
 ToolRun saloam_label(const std::string& arguments) {
   // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on one long sum.
@@ -30,15 +28,7 @@ ToolRun saloam_label(const std::string& arguments) {
   command += test::bin_file("saloam-label").string();
   command += "' ";
   command += arguments;
-  command += " 2>&1";
-  ToolRun run;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return run;
-  char buffer[4096];
-  while (const std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) run.output.append(buffer, n);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
+  return test::run_shell(command);
 }
 
 class SaloamLabel : public ::testing::Test {
@@ -53,27 +43,27 @@ class SaloamLabel : public ::testing::Test {
 
 TEST_F(SaloamLabel, HelpAndRefusals) {
   const ToolRun help = saloam_label("--help");
-  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_EQ(help.status, 0);
   EXPECT_NE(help.output.find("--pcap"), std::string::npos);
   EXPECT_NE(help.output.find("--truth"), std::string::npos);
 
   const ToolRun nothing = saloam_label("--out " + dir_.string());
-  EXPECT_NE(nothing.exit_code, 0);
+  EXPECT_NE(nothing.status, 0);
   EXPECT_NE(nothing.output.find("--bin"), std::string::npos) << nothing.output;
 
   const ToolRun missing = saloam_label("--bin " + (dir_ / "absent.bin").string() + " --out x.label");
-  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.status, 0);
   EXPECT_NE(missing.output.find("absent.bin"), std::string::npos) << missing.output;
 
   std::FILE* f = std::fopen((dir_ / "odd.bin").c_str(), "wb");
   std::fputs("0123456789", f);  // not a whole record
   std::fclose(f);
   const ToolRun odd = saloam_label("--bin " + (dir_ / "odd.bin").string() + " --out " + (dir_ / "odd.label").string());
-  EXPECT_EQ(odd.exit_code, 1);
+  EXPECT_EQ(odd.status, 1);
   EXPECT_NE(odd.output.find("odd.bin"), std::string::npos) << odd.output;
 
   const ToolRun pcap_alone = saloam_label("--pcap " + (dir_ / "odd.bin").string() + " --out " + dir_.string());
-  EXPECT_EQ(pcap_alone.exit_code, 1);
+  EXPECT_EQ(pcap_alone.status, 1);
   EXPECT_NE(pcap_alone.output.find("--model"), std::string::npos) << pcap_alone.output;
 }
 
@@ -82,7 +72,7 @@ TEST_F(SaloamLabel, KittiScanWithTruth) {
   SALOAM_REQUIRE_DATA(truth, "semantickitti_seq00/sequences/00/labels/000000.label");
   const fs::path out = dir_ / "000000.label";
   const ToolRun run = saloam_label("--bin " + bin.string() + " --truth " + truth.string() + " --out " + out.string());
-  ASSERT_EQ(run.exit_code, 0) << run.output;
+  ASSERT_EQ(run.status, 0) << run.output;
   EXPECT_EQ(kitti::read_label_file(out, 124668).size(), 124668U);
   EXPECT_NE(run.output.find("points 124668"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("ms/scan"), std::string::npos) << run.output;
@@ -93,14 +83,14 @@ TEST_F(SaloamLabel, KittiScanWithTruth) {
   // --confusion: one row per true class, e.g. the road's.
   const ToolRun confusion =
       saloam_label("--bin " + bin.string() + " --truth " + truth.string() + " --out " + out.string() + " --confusion");
-  ASSERT_EQ(confusion.exit_code, 0) << confusion.output;
+  ASSERT_EQ(confusion.status, 0) << confusion.output;
   EXPECT_NE(confusion.output.find("confusion:"), std::string::npos) << confusion.output;
   EXPECT_NE(confusion.output.find("\n  road "), std::string::npos) << confusion.output;
 
   // A truth file of another scan is refused, naming it.
   SALOAM_REQUIRE_DATA(other, "semantickitti_seq00/sequences/00/labels/000001.label");
   const ToolRun wrong = saloam_label("--bin " + bin.string() + " --truth " + other.string() + " --out " + out.string());
-  EXPECT_EQ(wrong.exit_code, 1);
+  EXPECT_EQ(wrong.status, 1);
   EXPECT_NE(wrong.output.find("000001.label"), std::string::npos) << wrong.output;
 }
 
@@ -109,7 +99,7 @@ TEST_F(SaloamLabel, DecodedPcapScans) {
   SALOAM_REQUIRE_DATA(calib, "calib_ros_velodyne/32db.yaml");
   const ToolRun run = saloam_label("--pcap " + pcap.string() + " --model hdl32e --calib " + calib.string() + " --out " +
                                dir_.string() + " --sensor-height 2.0");
-  ASSERT_EQ(run.exit_code, 0) << run.output;
+  ASSERT_EQ(run.status, 0) << run.output;
   EXPECT_NE(run.output.find("2702 delivered"), std::string::npos) << run.output;
   int files = 0;
   for (const auto& entry : fs::directory_iterator(dir_)) files += entry.path().extension() == ".label";
@@ -134,7 +124,7 @@ TEST_F(SaloamLabel, DecodedPcapScans) {
   }
   const ToolRun scored = saloam_label("--pcap " + pcap.string() + " --model hdl32e --calib " + calib.string() + " --out " +
                                       dir_.string() + " --sensor-height 2.0 --truth-sidecar " + own.string());
-  ASSERT_EQ(scored.exit_code, 0) << scored.output;
+  ASSERT_EQ(scored.status, 0) << scored.output;
   EXPECT_NE(scored.output.find("ground P 100.00 R 100.00 F1 100.00"), std::string::npos) << scored.output;
   EXPECT_NE(scored.output.find("mIoU 100.0"), std::string::npos) << scored.output;
 
@@ -145,7 +135,7 @@ TEST_F(SaloamLabel, DecodedPcapScans) {
   writer.close();
   const ToolRun bad = saloam_label("--pcap " + pcap.string() + " --model hdl32e --calib " + calib.string() + " --out " +
                                dir_.string() + " --truth-sidecar " + sidecar.string());
-  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.output.find("truth.labels"), std::string::npos) << bad.output;
   EXPECT_NE(bad.output.find("scan "), std::string::npos) << bad.output;
 }

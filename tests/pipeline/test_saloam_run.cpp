@@ -15,6 +15,7 @@
 #include "core/map/map_export.hpp"
 #include "core/trajectory/kitti_io.hpp"
 #include "core/trajectory/tum_io.hpp"
+#include "tests/support/child_process.hpp"
 #include "tests/support/test_data.hpp"
 
 namespace saloam {
@@ -22,22 +23,9 @@ namespace {
 
 const char* kSequence = "semantickitti_seq00/sequences/00";
 
-struct Command {
-  int status = 0;
-  std::string output;  // stdout and stderr
-};
+using Command = test::ShellResult;
 
-Command run(const std::string& arguments) {
-  const std::string command = test::bin_file("saloam-run").string() + " " + arguments + " 2>&1";
-  Command result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return {-1, "popen failed"};
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+Command run(const std::string& arguments) { return test::run_shell(test::bin_file("saloam-run").string() + " " + arguments); }
 
 std::filesystem::path out_dir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("saloam_test_run_" + std::to_string(::getpid()) + "_" + name);

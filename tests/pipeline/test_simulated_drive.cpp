@@ -15,26 +15,15 @@
 
 #include "core/eval/evaluation.hpp"
 #include "core/trajectory/tum_io.hpp"
+#include "tests/support/child_process.hpp"
 #include "tests/support/test_data.hpp"
 
 namespace saloam {
 namespace {
 
-struct Command {
-  int status = 0;
-  std::string output;
-};
+using Command = test::ShellResult;
 
-Command run(const std::string& command_line) {
-  Command result;
-  FILE* pipe = popen((command_line + " 2>&1").c_str(), "r");
-  if (!pipe) return {-1, "popen failed"};
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+Command run(const std::string& command_line) { return test::run_shell(command_line); }
 
 std::string slurp(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);

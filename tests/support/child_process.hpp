@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -119,6 +120,24 @@ inline RunResult run_tool(const std::filesystem::path& executable, const std::ve
   Process child(executable, args, folder, "tool");
   const int code = child.wait(std::chrono::seconds(60));
   return {code, child.out(), child.err()};
+}
+
+/// What a shell command printed (stdout and stderr, merged) and its exit status (-1 when it
+/// could not start or did not exit normally).
+struct ShellResult {
+  int status = -1;
+  std::string output;
+};
+/// Runs `command_line` through /bin/sh with " 2>&1" appended.
+inline ShellResult run_shell(const std::string& command_line) {
+  ShellResult result;
+  FILE* pipe = ::popen((command_line + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return result;
+  char buffer[4096];
+  while (const std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) result.output.append(buffer, n);
+  const int status = ::pclose(pipe);
+  result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
 }
 
 }  // namespace saloam::test
