@@ -74,19 +74,11 @@ class Channel {
     if (popped) ring_bell(popped_bell_);
     return popped;
   }
-  /// Waits for an item; false when the queue is closed and empty.
-  bool pop_wait(T& out) {
-    for (;;) {
-      const std::uint32_t seen = pushed_bell_.load(std::memory_order_acquire);
-      if (try_pop(out)) return true;
-      if (closed_.load(std::memory_order_acquire)) return try_pop(out);
-      pushed_bell_.wait(seen, std::memory_order_acquire);
-    }
-  }
 
   enum class Waited : std::uint8_t { kItem, kClosed, kInterrupted };
-  /// Waits for an item like pop_wait, but also returns (kInterrupted) once `interrupt` is set
-  /// and wake() has rung: another thread's request reaches a consumer that has no item to take.
+  /// Waits for an item (kItem), or until the queue is closed and empty (kClosed), or until
+  /// `interrupt` is set and wake() has rung (kInterrupted): another thread's request reaches a
+  /// consumer that has no item to take.
   Waited pop_wait_unless(T& out, const std::atomic<bool>& interrupt) {
     for (;;) {
       const std::uint32_t seen = pushed_bell_.load(std::memory_order_acquire);
@@ -98,6 +90,11 @@ class Channel {
   }
   /// Any thread: wakes a consumer waiting in pop_wait_unless so that it checks its flag.
   void wake() { ring_bell(pushed_bell_); }
+  /// Waits for an item; false when the queue is closed and empty.
+  bool pop_wait(T& out) {
+    static const std::atomic<bool> never{false};
+    return pop_wait_unless(out, never) == Waited::kItem;
+  }
 
   ring::RingCounters counters() const { return ring_.counters(); }
   std::size_t size_approx() const { return ring_.size_approx(); }
