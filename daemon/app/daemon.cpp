@@ -58,6 +58,8 @@ Daemon::Daemon(settings::DaemonConfig config)
       start_ns_(monotonic_ns()),
       packets_(config_.input.ring_packets, mode_.lossless ? ring::FullPolicy::kDropNewest : config_.input.ring_policy),
       scans_(config_.pipeline.scan_queue, ring::FullPolicy::kDropNewest),
+      // One buffer comes back per scan pushed and the decoder takes one per scan: a few suffice.
+      spare_buffers_(config_.pipeline.scan_queue, ring::FullPolicy::kDropNewest),
       receiver_events_(config_.logging.event_ring, "receiver"),
       decoder_events_(config_.logging.event_ring, "decoder"),
       labels_events_(config_.logging.event_ring, "labeller"),
@@ -114,8 +116,8 @@ Daemon::Daemon(settings::DaemonConfig config)
   decoding.lossless = mode_.lossless;
   decoding.poll_stalls = !mode_.lossless;
   decoder_stage_ = std::make_unique<DecoderStage>(packets_, decoder_bell_, receiver_control_, *decoder_, counters_, scans_,
-                                                  labels_bell_, decoder_events_, decoder_control_, decoding);
-  label_stage_ = std::make_unique<LabelStage>(scans_, labels_bell_, decoder_control_, *labeller_, *pipeline_,
+                                                  spare_buffers_, labels_bell_, decoder_events_, decoder_control_, decoding);
+  label_stage_ = std::make_unique<LabelStage>(scans_, spare_buffers_, labels_bell_, decoder_control_, *labeller_, *pipeline_,
                                               labels_events_, labels_control_);
   // Latency needs host receive stamps: live packets, or a paced (restamped) replay.
   publisher_stage_ = std::make_unique<PublisherStage>(*pipeline_, labels_control_, *label_stage_, can_.get(), udp_.get(),
@@ -407,9 +409,11 @@ void Daemon::shutdown(const std::string& reason) {
   if (config_.map.save_on_shutdown) save_map("shutdown");
   spdlog::info("thread CPU over {:.1f} s: {}", run_s, describe_thread_cpu(cpu, run_s));
   log_run_latency();
-  spdlog::info("stopped in {:.0f} ms: {} packets, {} scans, {} poses published (and {} held while the sensor was lost)",
+  spdlog::info("stopped in {:.0f} ms: {} packets, {} scans, {} poses published (and {} held while the sensor was "
+               "lost); {} scans filled a reused buffer",
                (monotonic_ns() - begin_ns) * 1e-6, counters_.received.load(), decoder_stage_->scans_emitted(),
-               publisher_stage_->poses_published(), publisher_stage_->held_poses_published());
+               publisher_stage_->poses_published(), publisher_stage_->held_poses_published(),
+               decoder_stage_->buffers_reused());
   drain_.drain(realtime_ns());
 }
 

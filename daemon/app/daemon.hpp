@@ -86,6 +86,7 @@ class Daemon {
   const source::UdpSource* udp_source_ = nullptr;
   PacketRing packets_;
   ScanQueue scans_;
+  SpareBuffers spare_buffers_;
   Doorbell decoder_bell_;
   Doorbell labels_bell_;
   logging::EventQueue receiver_events_, decoder_events_, labels_events_, publisher_events_;

@@ -13,14 +13,15 @@ constexpr std::chrono::milliseconds kIdleWait{20};
 
 DecoderStage::DecoderStage(PacketRing& packets, Doorbell& own_bell, const StageControl& upstream,
                            velodyne::Decoder& decoder, velodyne::PacketCounters& counters, ScanQueue& scans,
-                           Doorbell& consumer, logging::EventQueue& events, StageControl& control,
-                           DecoderStageConfig config)
+                           SpareBuffers& spares, Doorbell& consumer, logging::EventQueue& events,
+                           StageControl& control, DecoderStageConfig config)
     : packets_(&packets),
       own_bell_(&own_bell),
       upstream_(&upstream),
       decoder_(&decoder),
       counters_(&counters),
       scans_(&scans),
+      spares_(&spares),
       consumer_(&consumer),
       events_(&events),
       control_(&control),
@@ -68,6 +69,7 @@ void DecoderStage::run(std::stop_token stop) {
     control_->beat(stop, *events_);
     // Read the flag before draining: everything pushed before it was set is then in the ring.
     const bool upstream_done = upstream_->finished();
+    if (spares_->try_pop(spare_)) assembler_->recycle(std::move(spare_));
     std::size_t n = 0;
     while (n < kPacketsPerIteration && packets_->try_pop(packet)) {
       ++n;

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <vector>
 #include <thread>
 
 #include "core/ring/spsc_ring.hpp"
@@ -20,6 +21,10 @@
 namespace saloam::app {
 
 using ScanQueue = ring::SpscRing<Scan>;
+/// Point buffers of scans the pipeline is done with, from the labeller back to the decoder:
+/// the assembler fills them again instead of faulting in ~5 MB of fresh pages per scan on the
+/// packet path.
+using SpareBuffers = ring::SpscRing<std::vector<LidarPoint>>;
 
 struct DecoderStageConfig {
   velodyne::ScanAssemblerConfig assembler;
@@ -33,14 +38,16 @@ class DecoderStage {
  public:
   /// `upstream`: the receiver's control (its finished flag ends this stage once the ring is empty).
   DecoderStage(PacketRing& packets, Doorbell& own_bell, const StageControl& upstream, velodyne::Decoder& decoder,
-               velodyne::PacketCounters& counters, ScanQueue& scans, Doorbell& consumer, logging::EventQueue& events,
-               StageControl& control, DecoderStageConfig config);
+               velodyne::PacketCounters& counters, ScanQueue& scans, SpareBuffers& spares, Doorbell& consumer,
+               logging::EventQueue& events, StageControl& control, DecoderStageConfig config);
 
   void start();
   void stop() { thread_.stop(); }
 
   std::uint64_t scans_emitted() const { return scans_emitted_.load(std::memory_order_relaxed); }
   std::uint64_t scans_dropped() const { return scans_dropped_.load(std::memory_order_relaxed); }
+  /// Scans assembled into a buffer that came back from the labeller.
+  std::uint64_t buffers_reused() const { return spares_->counters().popped; }
   bool first_scan_decoded() const { return scans_emitted() > 0; }
   std::uint64_t packets_popped() const { return packets_->counters().popped; }
 
@@ -54,6 +61,8 @@ class DecoderStage {
   velodyne::Decoder* decoder_;
   velodyne::PacketCounters* counters_;
   ScanQueue* scans_;
+  SpareBuffers* spares_;
+  std::vector<LidarPoint> spare_;  // popped from spares_, handed to the assembler
   Doorbell* consumer_;
   logging::EventQueue* events_;
   StageControl* control_;

@@ -7,9 +7,11 @@
 
 namespace saloam::app {
 
-LabelStage::LabelStage(ScanQueue& scans, Doorbell& own_bell, const StageControl& upstream, ScanLabeller& labeller,
-                       pipeline::Pipeline& pipeline, logging::EventQueue& events, StageControl& control)
+LabelStage::LabelStage(ScanQueue& scans, SpareBuffers& spares, Doorbell& own_bell, const StageControl& upstream,
+                       ScanLabeller& labeller, pipeline::Pipeline& pipeline, logging::EventQueue& events,
+                       StageControl& control)
     : scans_(scans),
+      spares_(&spares),
       own_bell_(&own_bell),
       upstream_(&upstream),
       labeller_(&labeller),
@@ -55,6 +57,9 @@ void LabelStage::run(std::stop_token stop) {
       pipeline_refused_.store(refused, std::memory_order_relaxed);
       events_->push(logging::EventCode::kPipelineFull, static_cast<std::int64_t>(refused));
     }
+    // push() handed back an older scan's buffer (or left this one, when refused): to the
+    // decoder for refilling. A full ring drops it here instead, which costs only the reuse.
+    if (input.scan.points.capacity() > 0) spares_->try_push(std::move(input.scan.points));
   }
   // The only producer ends (the end of a replay, or stop): the pipeline drains and its results
   // end, so that the publisher's final pop() returns however this loop ended.

@@ -16,8 +16,9 @@ namespace saloam::app {
 
 class LabelStage {
  public:
-  LabelStage(ScanQueue& scans, Doorbell& own_bell, const StageControl& upstream, ScanLabeller& labeller,
-             pipeline::Pipeline& pipeline, logging::EventQueue& events, StageControl& control);
+  /// `spares`: where the point buffers the pipeline hands back go, for the decoder to refill.
+  LabelStage(ScanQueue& scans, SpareBuffers& spares, Doorbell& own_bell, const StageControl& upstream,
+             ScanLabeller& labeller, pipeline::Pipeline& pipeline, logging::EventQueue& events, StageControl& control);
 
   void start();
   void stop() { thread_.stop(); }
@@ -31,6 +32,7 @@ class LabelStage {
  private:
   void run(std::stop_token stop);
   ScanQueue& scans_;
+  SpareBuffers* spares_;
   Doorbell* own_bell_;
   const StageControl* upstream_;
   ScanLabeller* labeller_;

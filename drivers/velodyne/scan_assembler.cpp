@@ -29,6 +29,8 @@ bool ScanAssembler::crosses_cut(std::uint16_t previous, std::uint16_t current) c
 
 void ScanAssembler::open(std::int64_t first_firing_ns, std::int64_t host_ns, bool starts_at_cut) {
   scan_ = Scan{};
+  scan_.points.swap(spare_points_);
+  scan_.points.clear();
   scan_.sequence = next_sequence_;
   scan_.device_stamp_ns = first_firing_ns;
   scan_.host_stamp_ns = host_ns;
@@ -62,6 +64,10 @@ void ScanAssembler::poll(std::int64_t host_now_ns) {
 }
 
 void ScanAssembler::finish() { close(ScanCloseReason::kEndOfStream); }
+
+void ScanAssembler::recycle(std::vector<LidarPoint>&& points) {
+  if (points.capacity() > spare_points_.capacity()) spare_points_ = std::move(points);
+}
 
 void ScanAssembler::push(const DecodedPacket& packet, PacketCounters& counters) {
   poll(packet.host_stamp_ns);

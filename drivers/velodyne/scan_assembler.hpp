@@ -63,6 +63,10 @@ class ScanAssembler {
   void poll(std::int64_t host_now_ns);
   /// Closes the open scan (end of stream / shutdown).
   void finish();
+  /// Hands back the points buffer of a scan the consumer is done with: the next scan fills it
+  /// (cleared, capacity kept) instead of a fresh allocation, whose ~5 MB of untouched pages
+  /// would otherwise be faulted in point by point on the packet thread.
+  void recycle(std::vector<LidarPoint>&& points);
 
   std::uint64_t scans_emitted() const { return next_sequence_; }
   std::uint64_t partial_scans_dropped() const { return partial_scans_dropped_; }
@@ -75,6 +79,7 @@ class ScanAssembler {
   ScanAssemblerConfig config_;
   Sink sink_;
   Scan scan_;
+  std::vector<LidarPoint> spare_points_;  // a consumer's old buffer, for the next scan
   bool open_ = false;
   bool starts_at_cut_ = false;
   std::int64_t last_firing_ns_ = 0;

@@ -108,6 +108,41 @@ TEST(ScanAssembler, CutsPerFiringAndSplitsThePacket) {
   EXPECT_EQ(out.scans[1].packet_count, 334U);  // firings 56..2055: packets 9..342, both ends split
 }
 
+// A buffer handed back is filled by the next scan (no fresh allocation on the packet thread),
+// emptied first, and scans come out the same as without recycling.
+TEST(ScanAssembler, RecycledBufferCarriesTheNextScan) {
+  Stream plain_stream, recycled_stream;
+  Collector plain;
+  std::vector<Scan> recycled;
+  const LidarPoint* recycled_data = nullptr;
+  ScanAssembler reference(ScanAssemblerConfig{}, plain.sink());
+  ScanAssembler assembler(ScanAssemblerConfig{}, [&](Scan&& scan) { recycled.push_back(std::move(scan)); });
+  for (int p = 0; p < 1200; ++p) {
+    reference.push(plain_stream.next(), plain_stream.counters);
+    assembler.push(recycled_stream.next(), recycled_stream.counters);
+    if (recycled.size() == 1 && recycled_data == nullptr) {
+      // Scan 1 is open by now and has its buffer: the next one (scan 2) takes this one.
+      std::vector<LidarPoint> old = recycled.front().points;  // a copy, full of scan 0's points
+      old.reserve(400000);  // more than the assembler reserves for a scan: no reallocation
+      recycled_data = old.data();
+      assembler.recycle(std::move(old));
+    }
+  }
+  reference.finish();
+  assembler.finish();
+  ASSERT_EQ(recycled.size(), plain.scans.size());
+  ASSERT_GE(recycled.size(), 3U);
+  EXPECT_EQ(recycled[2].points.data(), recycled_data);
+  for (std::size_t i = 0; i < recycled.size(); ++i) {
+    ASSERT_EQ(recycled[i].points.size(), plain.scans[i].points.size()) << "scan " << i;
+    for (std::size_t k = 0; k < recycled[i].points.size(); ++k) {
+      ASSERT_EQ(recycled[i].points[k].azimuth_cdeg, plain.scans[i].points[k].azimuth_cdeg);
+      ASSERT_EQ(recycled[i].points[k].time_offset_ns, plain.scans[i].points[k].time_offset_ns);
+      ASSERT_EQ(recycled[i].points[k].x_m, plain.scans[i].points[k].x_m);
+    }
+  }
+}
+
 TEST(ScanAssembler, DropsPartialScansByDefault) {
   Stream stream;
   Collector out;

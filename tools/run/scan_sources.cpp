@@ -163,6 +163,7 @@ bool PcapScans::next(pipeline::ScanInput& input) {
       truth_->label(scan, scan_labels_);
       input.truth_labels.swap(scan_labels_.words);
     }
+    assembler_.recycle(std::move(input.scan.points));  // the pipeline handed it back
     input.scan = std::move(scan);
     ++delivered_;
     return true;
