@@ -118,9 +118,16 @@ void FrameToMap::process(const MappingInput& input, MappingOutput& out) {
     // 6. Dynamic filter 2: score the map against what this scan saw, decide the pending
     //    clusters, gate the scan's movable features.
     stage = Clock::now();
-    filter_.update_map(map_, slots_, T_world_lidar, input.visibility, out.dynamic);
+    if (config_.dynamic.enabled) {
+      visibility_.build(input.scan, input.labels, odometry.T_prev_curr, input.use_firing_times, config_.visibility);
+    } else {
+      visibility_.clear();
+    }
+    out.timings.visibility_ms = elapsed_ms(stage);
+    stage = Clock::now();
+    filter_.update_map(map_, slots_, T_world_lidar, visibility_, out.dynamic);
     for (auto& points : insert_) points.clear();
-    filter_.decide_pending(T_world_lidar, input.visibility, insert_, out.dynamic);
+    filter_.decide_pending(T_world_lidar, visibility_, insert_, out.dynamic);
     build_candidates(input, T_world_lidar, semantic);
     filter_.gate(candidates_, insert_, out.dynamic);
     out.timings.filter_ms = elapsed_ms(stage);

@@ -16,6 +16,7 @@
 #include "core/mapping/local_map.hpp"
 #include "core/mapping/map_fit.hpp"
 #include "core/mapping/mapping_output.hpp"
+#include "core/mapping/visibility_image.hpp"
 #include "core/odometry/degeneracy.hpp"
 
 namespace saloam::mapping {
@@ -42,7 +43,7 @@ struct MappingConfig {
   std::uint32_t warn_below_correspondences = 10;  ///< status flag below this many in a round
   odometry::DegeneracyConfig degeneracy;  ///< same scaling and threshold as odometry's
   DynamicFilterConfig dynamic;            ///< the second dynamic filter
-  VisibilityConfig visibility;            ///< the range image filter 2 reads (built by the pipeline)
+  VisibilityConfig visibility;            ///< the range image of each scan that filter 2 reads
 };
 
 class FrameToMap {
@@ -94,6 +95,7 @@ class FrameToMap {
 
   // Scratch, reused from scan to scan.
   std::vector<std::uint32_t> slots_;
+  VisibilityImage visibility_;  // what this scan saw, for filter 2
   Footprint footprint_;
   std::vector<Eigen::Vector3f> predicted_;  // the features at the predicted pose, world frame
   features::VoxelFilter voxel_filter_;

@@ -8,18 +8,25 @@
 
 #include <Eigen/Geometry>
 
-#include "core/mapping/visibility_image.hpp"
 #include "core/odometry/odometry_output.hpp"
+#include "core/scan/scan.hpp"
 
 namespace saloam::mapping {
 
-/// One scan for mapping: odometry's result (features in the scan-end frame), what the whole
-/// scan saw (for the second dynamic filter) and, for evaluation only, the ground-truth label
-/// of every scan point.
+/// One scan for mapping: odometry's result (features in the scan-end frame), the whole scan
+/// with its labels (what it saw, for the second dynamic filter) and, for evaluation only, the
+/// ground-truth label of every scan point.
 struct MappingInput {
   std::uint64_t index = 0;  ///< pipeline index of the scan: 0, 1, 2, ... (never reset)
   odometry::OdometryOutput odometry;
-  VisibilityImage visibility;
+  /// The scan as odometry got it; mapping bins it into filter 2's range image on its own
+  /// thread (off the pose's latency path).
+  Scan scan;
+  /// One SemanticKITTI word per point of `scan`, or empty (unlabelled).
+  std::vector<std::uint32_t> labels;
+  /// The points carry firing times (false: motion-compensated scans, e.g. KITTI, taken as
+  /// fired at the scan end).
+  bool use_firing_times = true;
   /// Ground truth per point of the scan (simulator sidecar, SemanticKITTI .label), or empty.
   /// Only stored with map points (MapPoint::truth_label) to count ghosts; never used to decide.
   std::vector<std::uint32_t> truth_labels;
@@ -33,8 +40,10 @@ struct MappingInput {
   void swap(MappingInput& other) noexcept {
     std::swap(index, other.index);
     std::swap(sweep_motion_known, other.sweep_motion_known);
+    std::swap(use_firing_times, other.use_firing_times);
     std::swap(odometry, other.odometry);
-    visibility.swap(other.visibility);
+    scan.swap(other.scan);
+    labels.swap(other.labels);
     truth_labels.swap(other.truth_labels);
   }
   friend void swap(MappingInput& a, MappingInput& b) noexcept { a.swap(b); }
@@ -84,6 +93,7 @@ struct MapCounts {
 
 /// Wall-clock milliseconds (not deterministic; never fed back).
 struct MappingTimings {
+  double visibility_ms = 0.0;   ///< binning the scan into filter 2's range image
   double prepare_ms = 0.0;      ///< window roll, local map copy, k-d tree builds
   double downsample_ms = 0.0;   ///< voxel filter of the scan's features
   double association_ms = 0.0;  ///< 5-NN searches and line/plane fits, all rounds

@@ -145,8 +145,9 @@ void Pipeline::label(ScanInput& input, ScanResult& result) {
   result.labels_ms = elapsed_ms(start);
 }
 
-// The first half of the method on one scan: labels -> filter 1 -> features -> odometry, and what
-// the scan saw, for the second dynamic filter.
+// The first half of the method on one scan: labels -> filter 1 -> features -> odometry. The scan
+// and its labels then go on to mapping (what the scan saw, for the second dynamic filter): by
+// swapping buffers, which come back to the producer through the input queue.
 void Pipeline::odometry_step(ScanInput& input, std::uint64_t index, mapping::MappingInput& to_mapping,
                              ScanResult& result) {
   label(input, result);
@@ -155,16 +156,12 @@ void Pipeline::odometry_step(ScanInput& input, std::uint64_t index, mapping::Map
   const std::span<const std::uint32_t> labels = labelled ? std::span<const std::uint32_t>(input.labels)
                                                          : std::span<const std::uint32_t>();
   to_mapping.index = index;
-  const auto start = Clock::now();
   odometry_.process(input.scan, labels, input.label_kind, to_mapping.odometry);
-  if (config_.mapping_enabled && config_.mapping.dynamic.enabled) {
-    to_mapping.visibility.build(input.scan, labels, to_mapping.odometry.T_prev_curr, config_.odometry.odometry.deskew,
-                                config_.mapping.visibility);
-  } else {
-    to_mapping.visibility.clear();
-  }
-  result.visibility_ms = elapsed_ms(start) - to_mapping.odometry.timings.total_ms;
-  to_mapping.truth_labels.assign(input.truth_labels.begin(), input.truth_labels.end());
+  to_mapping.scan.swap(input.scan);
+  to_mapping.labels.swap(input.labels);
+  if (!labelled) to_mapping.labels.clear();
+  to_mapping.truth_labels.swap(input.truth_labels);
+  to_mapping.use_firing_times = config_.odometry.odometry.deskew;
   to_mapping.sweep_motion_known =
       !config_.odometry.odometry.deskew ||
       (to_mapping.odometry.status & (odometry::kOdometryFirstScan | odometry::kOdometryPredicted)) == 0;
@@ -208,7 +205,7 @@ void Pipeline::odometry_loop() {
     }
     result.correction_valid = correction.valid;
     result.correction_index = correction.index;
-    result.pose = composer_.compose(index, input.scan.host_last_packet_ns, odometry, correction,
+    result.pose = composer_.compose(index, to_mapping.scan.host_last_packet_ns, odometry, correction,
                                     config_.mapping_enabled, mapping_dropped);
     if (config_.mapping_enabled) {
       if (lockstep) {

@@ -67,14 +67,7 @@ struct ScanInput {
 
   friend void swap(ScanInput& a, ScanInput& b) noexcept {
     using std::swap;
-    swap(a.scan.sequence, b.scan.sequence);
-    swap(a.scan.device_stamp_ns, b.scan.device_stamp_ns);
-    swap(a.scan.host_stamp_ns, b.scan.host_stamp_ns);
-    swap(a.scan.host_last_packet_ns, b.scan.host_last_packet_ns);
-    swap(a.scan.duration_ns, b.scan.duration_ns);
-    swap(a.scan.packet_count, b.scan.packet_count);
-    swap(a.scan.close_reason, b.scan.close_reason);
-    a.scan.points.swap(b.scan.points);
+    a.scan.swap(b.scan);
     a.labels.swap(b.labels);
     swap(a.label_kind, b.label_kind);
     a.truth_labels.swap(b.truth_labels);
@@ -93,7 +86,6 @@ struct ScanResult {
   std::uint32_t odometry_status = 0;   ///< odometry::OdometryStatus bits
   double labels_ms = 0.0;              ///< the pipeline's label source (0 if the labels were pushed)
   odometry::StageTimings odometry_timings;
-  double visibility_ms = 0.0;          ///< building filter 2's range image (odometry thread)
   odometry::CorrespondenceCounts odometry_correspondences;
   preprocess::FilterCounters filter;
   std::uint32_t edges = 0;             ///< less-sharp edges handed to mapping

@@ -26,7 +26,9 @@ std::vector<MappingInput> prepare(features::FeatureMode mode, int frames, bool l
     input.index = static_cast<std::uint64_t>(frame);
     odometry.process(scan, words, labels ? preprocess::LabelKind::kWithMotion : preprocess::LabelKind::kNone,
                      input.odometry);
-    input.visibility.build(scan, words, input.odometry.T_prev_curr, false, VisibilityConfig{});
+    input.scan = scan;
+    input.labels = words;
+    input.use_firing_times = false;  // KITTI scans are motion-compensated
   }
   return inputs;
 }

@@ -72,7 +72,9 @@ DriveResult drive(const DriveOptions& o) {
     input.index = static_cast<std::uint64_t>(k);
     odometry.process(rendered.scan, label_span, kind, input.odometry);
     input.odometry.T_odom_lidar = odometry::se3_exp(static_cast<double>(k) * o.drift_per_scan) * input.odometry.T_odom_lidar;
-    input.visibility.build(rendered.scan, label_span, input.odometry.T_prev_curr, false, config.visibility);
+    input.scan = rendered.scan;
+    input.labels.assign(label_span.begin(), label_span.end());
+    input.use_firing_times = false;
     input.truth_labels = rendered.truth;
     for (const auto* cloud : {&input.odometry.features.edges, &input.odometry.features.planes}) {
       for (const auto& p : *cloud) {
