@@ -68,18 +68,24 @@ void FrameToFrame::hold(std::uint32_t reason, std::int64_t scan_end_stamp_ns, Od
 }
 
 void FrameToFrame::process(const features::FeatureSet& current, std::int64_t scan_end_stamp_ns, OdometryOutput& out) {
+  if (register_scan(current, scan_end_stamp_ns, out)) update_reference(current, out);
+}
+
+bool FrameToFrame::register_scan(const features::FeatureSet& current, std::int64_t scan_end_stamp_ns,
+                                 OdometryOutput& out) {
   if (current.sharp_edges.size() + current.flat_planes.size() < config_.min_features ||
       current.edges.size() + current.planes.size() < config_.min_features) {
     hold(kOdometryTooFewFeatures, scan_end_stamp_ns, out);
-    return;
+    return false;
   }
   out.scan_end_stamp_ns = scan_end_stamp_ns;
   out.status = 0;
   out.degeneracy = Degeneracy{};
   out.correspondences = CorrespondenceCounts{};
   out.timings.association_ms = out.timings.solve_ms = out.timings.degeneracy_ms = out.timings.deskew_ms = 0.0;
+  out.timings.reference_ms = 0.0;
 
-  Eigen::Isometry3d sweep = velocity_;  // motion within this sweep, for deskew
+  sweep_ = velocity_;  // motion within this sweep, for deskew
   if (has_reference_) {
     set_motion(velocity_);  // constant velocity: the initial guess
     if (!config_.deskew) {
@@ -95,9 +101,9 @@ void FrameToFrame::process(const features::FeatureSet& current, std::int64_t sca
       out.timings.deskew_ms += elapsed_ms(deskew_start);
       associate_and_solve(predicted_, false, out);
     }
-    sweep = motion();
+    sweep_ = motion();
     if ((out.status & kOdometryPredicted) == 0) {
-      velocity_ = sweep;
+      velocity_ = sweep_;
       has_velocity_ = true;
     }
   } else if (!started_) {
@@ -110,18 +116,18 @@ void FrameToFrame::process(const features::FeatureSet& current, std::int64_t sca
   out.T_prev_curr = motion();
   T_odom_lidar_ = T_odom_lidar_ * out.T_prev_curr;
   out.T_odom_lidar = T_odom_lidar_;
+  return true;
+}
 
-  const auto deskew_start = Clock::now();  // the final estimate re-projects the reference
+void FrameToFrame::update_reference(const features::FeatureSet& current, OdometryOutput& out) {
+  const auto start = Clock::now();  // the final estimate re-projects the reference
   out.features.clear();
   out.features.scan_sequence = current.scan_sequence;
   out.features.mode = current.mode;
-  reproject_to_sweep_end(current.edges, sweep, config_.deskew, out.features.edges);
-  reproject_to_sweep_end(current.planes, sweep, config_.deskew, out.features.planes);
-  out.timings.deskew_ms += elapsed_ms(deskew_start);
-
-  const auto build_start = Clock::now();
+  reproject_to_sweep_end(current.edges, sweep_, config_.deskew, out.features.edges);
+  reproject_to_sweep_end(current.planes, sweep_, config_.deskew, out.features.planes);
   build_reference(out.features);
-  out.timings.association_ms += elapsed_ms(build_start);
+  out.timings.reference_ms = elapsed_ms(start);
   started_ = true;
   has_reference_ = true;
   held_since_used_ = 0;

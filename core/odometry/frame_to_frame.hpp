@@ -54,10 +54,19 @@ class FrameToFrame {
   const OdometryConfig& config() const { return config_; }
 
   /// Registers `current` (points in the LiDAR frame at their firing times) against the previous
-  /// used scan. Fills every field of `out` except scan_sequence, filter and the filter and
-  /// feature timings; reuses its memory. Groups follow current.mode: one per label group in
-  /// semantic mode, one for everything in geometric mode.
+  /// used scan, then makes it the reference: register_scan() and update_reference(). Fills every
+  /// field of `out` except scan_sequence, filter and the filter and feature timings; reuses its
+  /// memory. Groups follow current.mode: one per label group in semantic mode, one for
+  /// everything in geometric mode.
   void process(const features::FeatureSet& current, std::int64_t scan_end_stamp_ns, OdometryOutput& out);
+
+  /// The pose half of process(): fills `out` but for out.features. Returns false when the scan
+  /// is held (too few features), and then there is no update_reference() to make.
+  bool register_scan(const features::FeatureSet& current, std::int64_t scan_end_stamp_ns, OdometryOutput& out);
+  /// The other half, which the pose does not wait for: `current` (the set just registered)
+  /// re-projected to its scan end with the estimated sweep motion into out.features, and
+  /// indexed as the next scan's reference.
+  void update_reference(const features::FeatureSet& current, OdometryOutput& out);
 
   /// Holds the pose for an unusable scan (`reason` is an OdometryStatus bit): the reference is
   /// dropped, the next usable scan starts from the constant-velocity prediction.
@@ -90,6 +99,7 @@ class FrameToFrame {
   bool has_velocity_ = false;
   std::uint32_t held_since_used_ = 0;  // scans held since the last used one
   Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();  // motion per scan
+  Eigen::Isometry3d sweep_ = Eigen::Isometry3d::Identity();  // motion within the registered sweep
   Eigen::Isometry3d T_odom_lidar_ = Eigen::Isometry3d::Identity();
   std::array<FeatureIndex, kGroups> edge_reference_;
   std::array<FeatureIndex, kGroups> plane_reference_;

@@ -28,7 +28,14 @@ LidarOdometry::LidarOdometry(LidarOdometryConfig config)
 
 void LidarOdometry::process(const Scan& scan, std::span<const std::uint32_t> labels, preprocess::LabelKind kind,
                             OdometryOutput& out) {
+  estimate(scan, labels, kind, out);
+  finish(out);
+}
+
+void LidarOdometry::estimate(const Scan& scan, std::span<const std::uint32_t> labels, preprocess::LabelKind kind,
+                             OdometryOutput& out) {
   const auto start = Clock::now();
+  registered_ = false;
   out.scan_sequence = scan.sequence;
   out.timings = StageTimings{};
   const std::int64_t scan_end_stamp_ns = scan.device_stamp_ns + scan.duration_ns;
@@ -43,10 +50,17 @@ void LidarOdometry::process(const Scan& scan, std::span<const std::uint32_t> lab
     const auto features_start = Clock::now();
     extractor_.extract(kept_, scan.sequence, features_);
     out.timings.features_ms = elapsed_ms(features_start);
-    frame_to_frame_.process(features_, scan_end_stamp_ns, out);
+    registered_ = frame_to_frame_.register_scan(features_, scan_end_stamp_ns, out);
   }
   counters_.add(out.status);
-  out.timings.total_ms = elapsed_ms(start);
+  out.timings.pose_ms = out.timings.total_ms = elapsed_ms(start);
+}
+
+void LidarOdometry::finish(OdometryOutput& out) {
+  if (!registered_) return;
+  registered_ = false;
+  frame_to_frame_.update_reference(features_, out);
+  out.timings.total_ms += out.timings.reference_ms;
 }
 
 }  // namespace saloam::odometry

@@ -27,10 +27,20 @@ class LidarOdometry {
   explicit LidarOdometry(LidarOdometryConfig config = {});
   const LidarOdometryConfig& config() const { return config_; }
 
-  /// Processes one scan; `labels` holds one SemanticKITTI word per scan point unless `kind` is
-  /// kNone. Never throws on bad input: the status of `out` says what happened. Reuses `out`.
+  /// Processes one scan: estimate() and finish(). `labels` holds one SemanticKITTI word per scan
+  /// point unless `kind` is kNone. Never throws on bad input: the status of `out` says what
+  /// happened. Reuses `out`.
   void process(const Scan& scan, std::span<const std::uint32_t> labels, preprocess::LabelKind kind,
                OdometryOutput& out);
+
+  /// Filter 1, features and registration: everything the scan's pose needs (`out` but for
+  /// out.features). Call finish() before the next scan.
+  void estimate(const Scan& scan, std::span<const std::uint32_t> labels, preprocess::LabelKind kind,
+                OdometryOutput& out);
+  /// What the pose does not wait for (so that a real-time caller publishes first): the scan's
+  /// features re-projected to its end into out.features (mapping's input) and indexed as the
+  /// next scan's reference. Nothing to do for a held scan.
+  void finish(OdometryOutput& out);
 
   /// The features of the last processed scan, before deskew (for inspection and benchmarks).
   const features::FeatureSet& raw_features() const { return features_; }
@@ -44,6 +54,7 @@ class LidarOdometry {
   FrameToFrame frame_to_frame_;
   std::vector<preprocess::LabelledPoint> kept_;
   features::FeatureSet features_;
+  bool registered_ = false;  // estimate() registered features_: finish() makes them the reference
   OdometryCounters counters_;
 };
 

@@ -54,10 +54,13 @@ struct CorrespondenceCounts {
 struct StageTimings {
   double filter_ms = 0.0;
   double features_ms = 0.0;
-  double association_ms = 0.0;  ///< k-d tree builds and correspondence search, all rounds
+  double association_ms = 0.0;  ///< correspondence search, all rounds
   double solve_ms = 0.0;        ///< Ceres, all rounds
   double degeneracy_ms = 0.0;
-  double deskew_ms = 0.0;       ///< re-projection of the features to the scan end
+  double deskew_ms = 0.0;       ///< re-projection of the query features with the prediction
+  double pose_ms = 0.0;         ///< filter to pose: what the published pose waits for
+  /// After the pose: the features re-projected to the scan end and indexed as the next reference.
+  double reference_ms = 0.0;
   double total_ms = 0.0;
 };
 

@@ -145,7 +145,8 @@ void Pipeline::label(ScanInput& input, ScanResult& result) {
   result.labels_ms = elapsed_ms(start);
 }
 
-// The first half of the method on one scan: labels -> filter 1 -> features -> odometry. The scan
+// The first half of the method on one scan: labels -> filter 1 -> features -> odometry's pose
+// (odometry_.finish(), which the pose does not wait for, comes after). The scan
 // and its labels then go on to mapping (what the scan saw, for the second dynamic filter): by
 // swapping buffers, which come back to the producer through the input queue.
 void Pipeline::odometry_step(ScanInput& input, std::uint64_t index, mapping::MappingInput& to_mapping,
@@ -156,7 +157,7 @@ void Pipeline::odometry_step(ScanInput& input, std::uint64_t index, mapping::Map
   const std::span<const std::uint32_t> labels = labelled ? std::span<const std::uint32_t>(input.labels)
                                                          : std::span<const std::uint32_t>();
   to_mapping.index = index;
-  odometry_.process(input.scan, labels, input.label_kind, to_mapping.odometry);
+  odometry_.estimate(input.scan, labels, input.label_kind, to_mapping.odometry);
   to_mapping.scan.swap(input.scan);
   to_mapping.labels.swap(input.labels);
   if (!labelled) to_mapping.labels.clear();
@@ -178,56 +179,69 @@ void Pipeline::odometry_loop() {
   ScanInput input;
   mapping::MappingInput to_mapping;
   ScanResult result;
-  Correction correction;
-  std::uint64_t mapping_drops_seen = 0;
-  bool mapping_dropped = false;
+  bool mapping_dropped = false;  // the last hand-over dropped a scan: flags the next pose
   for (std::uint64_t index = 0; input_.pop_wait(input); ++index) {
     odometry_step(input, index, to_mapping, result);
-    const odometry::OdometryOutput& odometry = to_mapping.odometry;
-    result.index = index;
-    result.odometry_status = odometry.status;
-    result.odometry_timings = odometry.timings;
-    result.odometry_correspondences = odometry.correspondences;
-    result.filter = odometry.filter;
-    result.edges = static_cast<std::uint32_t>(odometry.features.edges.size());
-    result.planes = static_cast<std::uint32_t>(odometry.features.planes.size());
-
-    if (config_.mapping_enabled) {
-      if (lockstep) {
-        // Mapping has finished every scan before this one: the correction is exactly scan
-        // index - 1's (this scan is not handed over yet).
-        for (std::uint64_t done = mapped_.load(std::memory_order_acquire); done < index;
-             done = mapped_.load(std::memory_order_acquire)) {
-          mapped_.wait(done, std::memory_order_acquire);
-        }
-      }
-      correction_.read(correction);
-    }
-    result.correction_valid = correction.valid;
-    result.correction_index = correction.index;
-    result.pose = composer_.compose(index, to_mapping.scan.host_last_packet_ns, odometry, correction,
-                                    config_.mapping_enabled, mapping_dropped);
-    if (config_.mapping_enabled) {
-      if (lockstep) {
-        to_mapping_.push_wait(to_mapping);
-      } else {
-        to_mapping_.try_push(to_mapping);  // drop-oldest: never refused, never waits
-        const ring::RingCounters counters = to_mapping_.counters();
-        const std::uint64_t drops = counters.dropped_oldest + counters.dropped_newest;
-        mapping_dropped = drops != mapping_drops_seen;  // flags the next pose
-        mapping_drops_seen = drops;
-      }
-    }
     if (lockstep) {
+      // Replays: the whole scan first, so that mapping can take it the moment it has finished
+      // scan index - 1, whose correction this pose waits for anyway.
+      odometry_.finish(to_mapping.odometry);
+      compose(index, to_mapping, mapping_dropped, result);
+      if (config_.mapping_enabled) to_mapping_.push_wait(to_mapping);
       results_.push_wait(result);
     } else {
+      // Real time: the pose goes out first; the next scan's reference and mapping's input after.
+      compose(index, to_mapping, mapping_dropped, result);
       results_.try_push(result);
+      odometry_.finish(to_mapping.odometry);
+      if (config_.mapping_enabled) mapping_dropped = hand_over_dropping(to_mapping);
     }
     odometry_cpu_s_.store(thread_cpu_s(), std::memory_order_relaxed);
     odometry_done_.fetch_add(1, std::memory_order_relaxed);
   }
   to_mapping_.close();
   results_.close();
+}
+
+// Odometry's report and the published pose: the newest correction composed with odometry.
+void Pipeline::compose(std::uint64_t index, const mapping::MappingInput& scan, bool mapping_dropped,
+                       ScanResult& result) {
+  const odometry::OdometryOutput& odometry = scan.odometry;
+  const bool held = (odometry.status & odometry::kOdometryHeld) != 0;
+  const features::FeatureSet& features = odometry_.raw_features();  // finish() may not have run
+  result.index = index;
+  result.odometry_status = odometry.status;
+  result.odometry_timings = odometry.timings;
+  result.odometry_correspondences = odometry.correspondences;
+  result.filter = odometry.filter;
+  result.edges = held ? 0U : static_cast<std::uint32_t>(features.edges.size());
+  result.planes = held ? 0U : static_cast<std::uint32_t>(features.planes.size());
+  if (config_.mapping_enabled) {
+    if (config_.mode == PipelineMode::kLockstep) {
+      // Mapping has finished every scan before this one: the correction is exactly scan
+      // index - 1's (this scan is not handed over yet).
+      for (std::uint64_t done = mapped_.load(std::memory_order_acquire); done < index;
+           done = mapped_.load(std::memory_order_acquire)) {
+        mapped_.wait(done, std::memory_order_acquire);
+      }
+    }
+    correction_.read(correction_seen_);
+  }
+  result.correction_valid = correction_seen_.valid;
+  result.correction_index = correction_seen_.index;
+  result.pose = composer_.compose(index, scan.scan.host_last_packet_ns, odometry, correction_seen_,
+                                  config_.mapping_enabled, mapping_dropped);
+}
+
+// Real time: hands the scan to mapping without waiting (drop-oldest: never refused); true when
+// that dropped a scan mapping had not taken yet.
+bool Pipeline::hand_over_dropping(mapping::MappingInput& scan) {
+  to_mapping_.try_push(scan);
+  const ring::RingCounters counters = to_mapping_.counters();
+  const std::uint64_t drops = counters.dropped_oldest + counters.dropped_newest;
+  const bool dropped = drops != mapping_drops_seen_;
+  mapping_drops_seen_ = drops;
+  return dropped;
 }
 
 void Pipeline::request_map_snapshot() {

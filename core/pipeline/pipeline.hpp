@@ -161,8 +161,9 @@ class Pipeline {
   // The two halves of the method on one scan.
   void odometry_step(ScanInput& input, std::uint64_t index, mapping::MappingInput& to_mapping, ScanResult& result);
   void label(ScanInput& input, ScanResult& result);
+  void compose(std::uint64_t index, const mapping::MappingInput& scan, bool mapping_dropped, ScanResult& result);
+  bool hand_over_dropping(mapping::MappingInput& scan);
   void mapping_step(const mapping::MappingInput& input, mapping::MappingOutput& out);
-  void publish(ScanResult& result, Channel<ScanResult>& channel);
 
   PipelineConfig config_;
   std::unique_ptr<semantic::LabelSource> labels_;
@@ -170,6 +171,8 @@ class Pipeline {
   odometry::LidarOdometry odometry_;
   mapping::FrameToMap mapping_;
   PoseComposer composer_;
+  Correction correction_seen_;              // odometry thread: the newest correction it read
+  std::uint64_t mapping_drops_seen_ = 0;    // odometry thread: mapping queue drops so far
 
   Channel<ScanInput> input_;
   Channel<mapping::MappingInput> to_mapping_;

@@ -61,7 +61,7 @@ void PublisherStage::publish(pipeline::ScanResult& result) {
   }
   record(latency_.both);
   latency_.odometry.record_ns(
-      static_cast<std::int64_t>(result.odometry_timings.total_ms * 1e6));
+      static_cast<std::int64_t>(result.odometry_timings.pose_ms * 1e6));
   last_send_ns_ = monotonic_ns();
   last_pose_ = pose;
   have_pose_ = true;

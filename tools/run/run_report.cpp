@@ -70,7 +70,7 @@ void RunReport::write_timings(const std::filesystem::path& path) const {
   if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
   out << "index,sequence,stamp_ns,pose_status,odometry_status,mapping_status,degenerate_axes,"
          "labels_ms,filter_ms,features_ms,odometry_association_ms,odometry_solve_ms,odometry_degeneracy_ms,deskew_ms,"
-         "odometry_ms,map_visibility_ms,map_prepare_ms,map_downsample_ms,map_association_ms,map_solve_ms,"
+         "odometry_pose_ms,odometry_reference_ms,odometry_ms,map_visibility_ms,map_prepare_ms,map_downsample_ms,map_association_ms,map_solve_ms,"
          "map_degeneracy_ms,map_filter_ms,map_insert_ms,mapping_ms,kept_points,edges,planes,"
          "odometry_correspondences,map_correspondences,map_edges,map_planes,map_cubes,seen_through,"
          "label_conflicts,deleted,movable_held,pending_confirmed,pending_rejected\n";
@@ -82,8 +82,9 @@ void RunReport::write_timings(const std::filesystem::path& path) const {
     const auto& t = map.timings;
     out << fmt::format("{},{},{},{},{},{},{},", r.index, r.pose.scan_sequence, r.pose.sensor_stamp_ns, r.pose.status,
                        r.odometry_status, m ? static_cast<long long>(map.status) : -1LL, r.pose.degenerate_axes)
-        << fmt::format("{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},", r.labels_ms, o.filter_ms,
-                       o.features_ms, o.association_ms, o.solve_ms, o.degeneracy_ms, o.deskew_ms, o.total_ms)
+        << fmt::format("{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},", r.labels_ms,
+                       o.filter_ms, o.features_ms, o.association_ms, o.solve_ms, o.degeneracy_ms, o.deskew_ms,
+                       o.pose_ms, o.reference_ms, o.total_ms)
         << fmt::format("{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},", t.visibility_ms,
                        t.prepare_ms, t.downsample_ms, t.association_ms, t.solve_ms, t.degeneracy_ms, t.filter_ms,
                        t.insert_ms, t.total_ms)
@@ -123,23 +124,24 @@ void RunReport::write(const std::filesystem::path& dir, const std::optional<Eige
 
   // Per-stage figures.
   std::vector<std::pair<std::string, std::vector<double>>> stages = {
-      {"labels", {}},          {"filter", {}},    {"features", {}},   {"odometry", {}},
-      {"map_visibility", {}},  {"map_prepare", {}}, {"map_association", {}}, {"map_solve", {}},
-      {"map_filter", {}},      {"map_insert", {}}, {"mapping", {}}};
+      {"labels", {}},          {"filter", {}},      {"features", {}},        {"odometry_pose", {}},
+      {"odometry", {}},        {"map_visibility", {}}, {"map_prepare", {}},  {"map_association", {}},
+      {"map_solve", {}},       {"map_filter", {}},  {"map_insert", {}},      {"mapping", {}}};
   for (const auto& r : results_) {
     stages[0].second.push_back(r.labels_ms);
     stages[1].second.push_back(r.odometry_timings.filter_ms);
     stages[2].second.push_back(r.odometry_timings.features_ms);
-    stages[3].second.push_back(r.odometry_timings.total_ms);
+    stages[3].second.push_back(r.odometry_timings.pose_ms);
+    stages[4].second.push_back(r.odometry_timings.total_ms);
   }
   for (const auto& m : reports_) {
-    stages[4].second.push_back(m.timings.visibility_ms);
-    stages[5].second.push_back(m.timings.prepare_ms + m.timings.downsample_ms);
-    stages[6].second.push_back(m.timings.association_ms);
-    stages[7].second.push_back(m.timings.solve_ms + m.timings.degeneracy_ms);
-    stages[8].second.push_back(m.timings.filter_ms);
-    stages[9].second.push_back(m.timings.insert_ms);
-    stages[10].second.push_back(m.timings.total_ms);
+    stages[5].second.push_back(m.timings.visibility_ms);
+    stages[6].second.push_back(m.timings.prepare_ms + m.timings.downsample_ms);
+    stages[7].second.push_back(m.timings.association_ms);
+    stages[8].second.push_back(m.timings.solve_ms + m.timings.degeneracy_ms);
+    stages[9].second.push_back(m.timings.filter_ms);
+    stages[10].second.push_back(m.timings.insert_ms);
+    stages[11].second.push_back(m.timings.total_ms);
   }
   const double scans_per_s = summary.wall_s > 0.0 ? static_cast<double>(results_.size()) / summary.wall_s : 0.0;
   nlohmann::json json;
