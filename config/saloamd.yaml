@@ -105,6 +105,10 @@ labels:
   source: rules
   # Label sidecar for labels.source sidecar, relative to this file. Default: "".
   sidecar: ""
+  # labels.source rules: threads per scan (2: a helper thread names the ground while the
+  # labeller's own thread names the segments, which cuts the latency; same labels). Range: 1 to
+  # 2. Default: 2.
+  threads: 2
 
 # The method's first half: filter 1, features, scan-to-scan odometry (docs/odometry.md).
 odometry:

@@ -20,6 +20,7 @@ double ms_since(Clock::time_point& t) {
 
 RuleBasedLabeller::RuleBasedLabeller(const LabellerConfig& config)
     : config_(config),
+      helper_(config.threads >= 2 ? std::make_unique<parallel::HelperThread>("saloam-label2") : nullptr),
       ground_(config.ground),
       clustering_(config.clustering),
       poles_(config.poles),
@@ -103,18 +104,11 @@ void RuleBasedLabeller::release_feet() {
   for (std::uint32_t i : feet_) ground_result_.ground[i] = 0;
 }
 
-void RuleBasedLabeller::label(const Scan& scan, std::vector<semantic::LabelWord>& out) {
+// Roughness of objects and of the ground in one pass, each from its own returns; objects get a
+// texture (smooth, rough), the ground a rough flag (grass, gravel).
+void RuleBasedLabeller::compute_texture() {
   using namespace semantic;
-  auto t = Clock::now();
-  image_.build(scan, config_.range_image);
-  timings_.range_image_ms = ms_since(t);
-  ground_.segment(image_, ground_result_);
-  release_feet();
-  timings_.ground_ms = ms_since(t);
-
-  mark_outliers();
   const std::size_t n = image_.point_count();
-  // Roughness of objects and of the ground in one pass, each from its own returns.
   mask_.assign(n, 0);
   group_.assign(n, 0);
   for (std::uint32_t i : image_.order()) {
@@ -140,10 +134,13 @@ void RuleBasedLabeller::label(const Scan& scan, std::vector<semantic::LabelWord>
       texture_[i] = kRough;
     }
   }
-  clustering_.cluster(image_, mask_, clusters_);
-  ground_classifier_.classify(image_, ground_result_.ground, ground_rough_, ground_class_);
-  timings_.segments_ms = ms_since(t);
+}
 
+// The rest: range-image segments, each named by its shape and texture (mixed ones get a vote
+// per point), and pole-like stacks.
+void RuleBasedLabeller::name_segments(const Scan& scan) {
+  using namespace semantic;
+  clustering_.cluster(image_, mask_, clusters_);
   extractor_.compute(scan, image_, clusters_, ground_result_.height_m, texture_, features_);
   segment_class_.resize(features_.size());
   segment_mixed_.resize(features_.size());
@@ -160,7 +157,28 @@ void RuleBasedLabeller::label(const Scan& scan, std::vector<semantic::LabelWord>
   }
   if (any_mixed) vote_.build(image_, texture_);
   poles_.detect(image_, clusters_, ground_result_.height_m, pole_stacks_);
+}
 
+void RuleBasedLabeller::label(const Scan& scan, std::vector<semantic::LabelWord>& out) {
+  using namespace semantic;
+  auto t = Clock::now();
+  image_.build(scan, config_.range_image);
+  timings_.range_image_ms = ms_since(t);
+  ground_.segment(image_, ground_result_);
+  release_feet();
+  timings_.ground_ms = ms_since(t);
+
+  mark_outliers();
+  compute_texture();
+  // The two halves that read the ground split and write disjoint results: the ground's classes
+  // (curbs, road, sidewalk) on the helper, the segments of the rest here.
+  parallel::fork_join(
+      helper_.get(), [&] { name_segments(scan); },
+      [&] { ground_classifier_.classify(image_, ground_result_.ground, ground_rough_, ground_class_); });
+  timings_.segments_ms = ms_since(t);
+
+  const std::size_t n = image_.point_count();
+  const MixedSegmentConfig& mixed = config_.mixed;
   out.assign(n, make_label(kUnlabeled));
   for (std::uint32_t i : image_.order()) {
     if (ground_result_.ground[i]) {

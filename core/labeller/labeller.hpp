@@ -4,6 +4,7 @@
 // the rest (range-image clustering) -> each segment named by its shape and texture.
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/ground/ground_segmenter.hpp"
@@ -14,6 +15,7 @@
 #include "core/labeller/segment_classifier.hpp"
 #include "core/labeller/segment_features.hpp"
 #include "core/labeller/texture_vote.hpp"
+#include "core/parallel/helper_thread.hpp"
 #include "core/range_image/range_image.hpp"
 #include "core/scan/scan.hpp"
 #include "core/semantic/semantic_class.hpp"
@@ -56,6 +58,10 @@ struct MixedSegmentConfig {
 };
 
 struct LabellerConfig {
+  /// 2: a helper thread names the ground (curbs, road) while the calling thread names the
+  /// segments, the two independent halves after the ground split; 1: all on the calling thread.
+  /// Same labels either way.
+  std::uint32_t threads = 2;
   range_image::RangeImageConfig range_image;
   ground::GroundConfig ground;
   FootConfig feet;
@@ -73,8 +79,8 @@ struct LabellerConfig {
 struct LabellerTimings {
   double range_image_ms = 0.0;
   double ground_ms = 0.0;
-  double segments_ms = 0.0;   ///< outliers, roughness and clustering
-  double classify_ms = 0.0;   ///< features, rules, label words
+  double segments_ms = 0.0;   ///< outliers, roughness, then segments (clustering, features, rules, poles) || ground classes
+  double classify_ms = 0.0;   ///< label words
   double total_ms() const { return range_image_ms + ground_ms + segments_ms + classify_ms; }
 };
 
@@ -97,8 +103,11 @@ class RuleBasedLabeller {
  private:
   void mark_outliers();
   void release_feet();
+  void compute_texture();
+  void name_segments(const Scan& scan);
 
   LabellerConfig config_;
+  std::unique_ptr<parallel::HelperThread> helper_;  // threads >= 2
   ground::GroundSegmenter ground_;
   RangeClustering clustering_;
   SegmentFeatureExtractor extractor_;

@@ -63,7 +63,11 @@ std::unique_ptr<ScanLabeller> make_scan_labeller(const settings::DaemonConfig& c
     case settings::LabelKind::kNone:
       return std::make_unique<NoLabels>();
     case settings::LabelKind::kRules:
-      return std::make_unique<SourceLabels>(std::make_unique<labeller::RuleBasedSource>(), LabelSource::kRules);
+      return std::make_unique<SourceLabels>(std::make_unique<labeller::RuleBasedSource>([&config] {
+        labeller::LabellerConfig labeller;
+        labeller.threads = config.labels.threads;
+        return labeller;
+      }()), LabelSource::kRules);
     case settings::LabelKind::kSidecar:
       return make_sidecar(config);
   }

@@ -165,6 +165,9 @@ void bind(ConfigVisitor& v, DaemonConfig& c) {
     enum_choice(s, "source", c.labels.kind, kLabelKinds,
                 "rules: the rule-based labeller; sidecar: the label file of a simulated capture; none: plain A-LOAM");
     s.value("sidecar", c.labels.sidecar, "Label sidecar for labels.source sidecar, relative to this file");
+    s.value("threads", c.labels.threads, 1U, 2U,
+            "labels.source rules: threads per scan (2: a helper thread names the ground while the labeller's "
+            "own thread names the segments, which cuts the latency; same labels)");
   });
   v.section("odometry", "The method's first half: filter 1, features, scan-to-scan odometry (docs/odometry.md).",
             [&](ConfigVisitor& s) { bind_odometry(s, c.method.odometry); });

@@ -54,6 +54,7 @@ enum class LabelKind : std::uint8_t { kNone, kRules, kSidecar };
 struct LabelsConfig {
   LabelKind kind = LabelKind::kRules;
   std::string sidecar;  ///< label sidecar of a simulated capture (relative to the config file)
+  std::uint32_t threads = 2;  ///< rules: threads the labeller uses (labeller::LabellerConfig::threads)
 };
 
 /// When the pipeline may drop scans.

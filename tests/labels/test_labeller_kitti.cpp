@@ -76,10 +76,15 @@ TEST(LabellerKitti, UnlabelledFramesArePlausible) {
     SALOAM_REQUIRE_DATA(bin, frame_path("velodyne", frame, "bin"));
     const Scan scan = kitti::to_scan(kitti::read_velodyne_bin(bin), static_cast<std::uint64_t>(frame));
     labeller::RuleBasedLabeller labeller;
-    std::vector<semantic::LabelWord> labels, again;
+    labeller::LabellerConfig one_thread;
+    one_thread.threads = 1;
+    labeller::RuleBasedLabeller alone(one_thread);
+    std::vector<semantic::LabelWord> labels, again, single;
     labeller.label(scan, labels);
     labeller.label(scan, again);
+    alone.label(scan, single);
     EXPECT_EQ(labels, again) << "frame " << frame;
+    EXPECT_EQ(labels, single) << "frame " << frame << ": the helper thread changed the labels";
     std::map<std::uint16_t, std::size_t> count;
     for (auto w : labels) ++count[semantic::semantic_id(w)];
     std::size_t ground = 0;

@@ -1,0 +1,3 @@
+# Fork-join inside a stage: a persistent helper thread that takes one task while the caller
+# does another.
+saloam_add_library(saloam_parallel DEPS Threads::Threads)

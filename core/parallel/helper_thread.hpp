@@ -1,0 +1,77 @@
+#pragma once
+// Fork-join inside one stage: a persistent thread that runs one task while the calling thread
+// runs another, for the parts of a stage that read the same inputs and write disjoint outputs
+// (so the result does not depend on which finishes first: deterministic).
+//
+//   HelperThread helper("saloam-labels2");
+//   fork_join(&helper, [&] { a(); }, [&] { b(); });  // b on the helper, a here; both done after
+//
+// The helper sleeps between tasks on a condition variable rather than spinning: on the 2-core
+// vehicle computer a spinning helper would take the other stages' core. A task handed over
+// costs one wake-up (~10-50 us), so only tasks of a millisecond or more are worth it.
+
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <utility>
+
+namespace saloam::parallel {
+
+class HelperThread {
+ public:
+  /// `name`: the thread's name in top and /proc (at most 15 characters).
+  explicit HelperThread(std::string name);
+  ~HelperThread();  ///< waits for a running task, then stops the thread
+  HelperThread(const HelperThread&) = delete;
+  HelperThread& operator=(const HelperThread&) = delete;
+
+  /// Hands `task` to the helper and returns at once; `task` must outlive the matching wait().
+  /// One task at a time: call wait() before the next run().
+  template <typename F>
+  void run(F& task) {
+    start(&task, [](void* f) { (*static_cast<F*>(f))(); });
+  }
+  /// Returns once the task has finished; rethrows what it threw.
+  void wait();
+
+ private:
+  void start(void* task, void (*call)(void*));
+  void loop();
+
+  std::string name_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::condition_variable done_;
+  void* task_ = nullptr;  // guarded by mutex_; non-null while a task is pending or running
+  void (*call_)(void*) = nullptr;
+  std::exception_ptr error_;
+  bool stop_ = false;
+  std::thread thread_;  // last: started once the members above exist
+};
+
+/// Runs `on_helper` on `helper` and `here` on the calling thread, and returns when both are
+/// done (rethrowing the first failure, the caller's own first). Without a helper (nullptr) it
+/// runs `here`, then `on_helper`, on the calling thread.
+template <typename Here, typename OnHelper>
+void fork_join(HelperThread* helper, Here&& here, OnHelper&& on_helper) {
+  if (helper == nullptr) {
+    here();
+    on_helper();
+    return;
+  }
+  helper->run(on_helper);
+  try {
+    here();
+  } catch (...) {
+    try {
+      helper->wait();  // on_helper still runs on state the caller owns: let it finish first
+    } catch (...) {
+    }
+    throw;
+  }
+  helper->wait();
+}
+
+}  // namespace saloam::parallel

@@ -1,0 +1,1 @@
+saloam_add_test(test_helper_thread SOURCES test_helper_thread.cpp LIBS saloam_parallel LABELS asan tsan)

@@ -1,0 +1,73 @@
+// The fork-join helper: both halves run, the helper's on another thread; failures reach the
+// caller; it is reusable and shuts down with or without a task handed over.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "core/parallel/helper_thread.hpp"
+
+namespace saloam::parallel {
+namespace {
+
+TEST(HelperThread, RunsTheOtherHalfOnItsOwnThreadAndJoins) {
+  HelperThread helper("test-helper");
+  std::vector<int> here_out(1000), helper_out(1000);
+  std::thread::id helper_id;
+  for (int round = 0; round < 200; ++round) {
+    fork_join(
+        &helper, [&] { for (int i = 0; i < 1000; ++i) here_out[i] = i + round; },
+        [&] {
+          helper_id = std::this_thread::get_id();
+          for (int i = 0; i < 1000; ++i) helper_out[i] = 2 * i + round;
+        });
+    // Both halves are complete when fork_join returns (TSan checks the hand-over).
+    ASSERT_EQ(here_out[999], 999 + round);
+    ASSERT_EQ(helper_out[999], 1998 + round);
+    ASSERT_NE(helper_id, std::this_thread::get_id());
+  }
+}
+
+TEST(HelperThread, WithoutAHelperBothHalvesRunHereInOrder) {
+  std::vector<int> order;
+  fork_join(nullptr, [&] { order.push_back(1); }, [&] { order.push_back(2); });
+  EXPECT_EQ(order, (std::vector<int>{1, 2}));
+}
+
+TEST(HelperThread, FailuresReachTheCallerAndTheHelperStaysUsable) {
+  HelperThread helper("test-helper");
+  EXPECT_THROW(fork_join(&helper, [] {}, [] { throw std::runtime_error("helper"); }), std::runtime_error);
+  std::atomic<bool> helper_finished{false};
+  // The caller's own failure waits for the helper's half, which uses the caller's state.
+  EXPECT_THROW(fork_join(
+                   &helper, [] { throw std::logic_error("here"); },
+                   [&] {
+                     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+                     helper_finished = true;
+                   }),
+               std::logic_error);
+  EXPECT_TRUE(helper_finished);
+  int value = 0;
+  fork_join(&helper, [] {}, [&] { value = 7; });
+  EXPECT_EQ(value, 7);
+}
+
+TEST(HelperThread, ShutsDownIdleOrWithATaskHandedOver) {
+  { HelperThread idle("test-idle"); }
+  std::atomic<bool> ran{false};
+  auto task = [&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ran = true;
+  };
+  {
+    HelperThread busy("test-busy");
+    busy.run(task);
+  }  // the destructor waits for the task
+  EXPECT_TRUE(ran);
+}
+
+}  // namespace
+}  // namespace saloam::parallel
