@@ -2,6 +2,13 @@
 # unknown keys and bad values are refused at start-up, naming the key and line.
 # This file is `saloamd --print-default-config` (a test keeps the two equal).
 
+# The process itself.
+process:
+  # Lock memory (mlockall) so that no hot thread takes a page fault; done only with CAP_IPC_LOCK
+  # or an unlimited RLIMIT_MEMLOCK (the unit's LimitMEMLOCK=infinity), else a warning. Default:
+  # true.
+  lock_memory: true
+
 # The LiDAR.
 sensor:
   # Sensor model (all use the 1206-byte data packet). One of: hdl64e-s2, hdl64e-s2.1, hdl64e-s3,

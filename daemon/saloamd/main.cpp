@@ -13,6 +13,7 @@
 
 #include "daemon/app/builtin_calibration.hpp"
 #include "daemon/app/daemon.hpp"
+#include "daemon/app/memory_lock.hpp"
 #include "daemon/app/scan_labeller.hpp"
 #include "daemon/app/signals.hpp"
 #include "daemon/app/thread_cpu.hpp"
@@ -131,6 +132,14 @@ int main(int argc, char** argv) {
       line += fmt::format(" {}={}", key.substr(head.size() + 1), value);
     }
     if (!line.empty()) spdlog::info("config {}:{}", section, line);
+    if (config.process.lock_memory) {
+      const app::MemoryLock lock = app::lock_memory();
+      if (lock.locked) {
+        spdlog::info("{}", lock.message);
+      } else {
+        spdlog::warn("{}", lock.message);
+      }
+    }
     app::Daemon daemon(config);
     status = daemon.run();
   } catch (const std::exception& e) {

@@ -156,6 +156,11 @@ void bind_udp(ConfigVisitor& v, DaemonConfig& config) {
 }  // namespace
 
 void bind(ConfigVisitor& v, DaemonConfig& c) {
+  v.section("process", "The process itself.", [&](ConfigVisitor& s) {
+    s.value("lock_memory", c.process.lock_memory,
+            "Lock memory (mlockall) so that no hot thread takes a page fault; done only with CAP_IPC_LOCK or an "
+            "unlimited RLIMIT_MEMLOCK (the unit's LimitMEMLOCK=infinity), else a warning");
+  });
   v.section("sensor", "The LiDAR.", [&](ConfigVisitor& s) { bind_sensor(s, c.sensor); });
   v.section("input", "Packet input and the queue to the decoder.", [&](ConfigVisitor& s) { bind_input(s, c.input); });
   v.section("decoder", "Packet decoding (drivers/velodyne, docs/velodyne.md).",

@@ -105,7 +105,13 @@ struct DebugConfig {
   double stall_after_s = 0.0;  ///< seconds after start-up
 };
 
+/// The process itself.
+struct ProcessConfig {
+  bool lock_memory = true;  ///< mlockall where it cannot fail later (daemon/app/memory_lock.hpp)
+};
+
 struct DaemonConfig {
+  ProcessConfig process;
   SensorConfig sensor;
   InputConfig input;
   velodyne::DecoderConfig decoder;

@@ -114,7 +114,9 @@ class SaloamdVm : public ::testing::Test {
           << "\nudp:\n  pose_port: 5600\n  status_port: 5601\n  json_port: 5602\nstatus:\n  log_every_reports: 1\n"
           // The CAN and UDP outputs are under test, not the method: mapping off keeps the emulated
           // guest within its timeout, and a scan taking seconds there is no stall.
-          << "mapping:\n  enabled: false\nsupervisor:\n  stall_timeout_ms: 20000\n";
+          << "mapping:\n  enabled: false\nsupervisor:\n  stall_timeout_ms: 20000\n"
+          // Locked, every thread's stack and heap would be resident: most of the 256 MB guest.
+          << "process:\n  lock_memory: false\n";
     }
     const std::string command =
         (source / "tests/vm/vm-run.sh").string() + " --work " + (build / "tests/vm").string() + " --script " +
