@@ -78,6 +78,7 @@ class VisibilityImage {
   bool has_labels_ = false;
   bool use_time_ = false;
   std::vector<Pixel> pixels_;
+  std::vector<int> point_column_;  // scratch: the column of each return
   // Rings that were seen, by ascending elevation: elevation (rad) and row.
   std::vector<float> ring_elevation_rad_;
   std::vector<int> ring_row_;
