@@ -199,6 +199,9 @@ odometry:
 mapping:
   # Off: the poses are odometry alone (dead reckoning). Default: true.
   enabled: true
+  # 2: filter 2's visibility image is built on a helper thread while the scan is registered
+  # (same map and poses); 1: all on the mapping thread. Range: 1 to 2. Default: 2.
+  threads: 2
   # Down-sampling of the scan's edges before matching, m. Range: 0.01 to 10. Default: 0.4.
   edge_voxel_m: 0.4
   # ... of its planes, m. Range: 0.01 to 10. Default: 0.8.

@@ -45,7 +45,11 @@ Eigen::Matrix<double, 6, 6> to_lidar_frame(const Eigen::Matrix<double, 6, 6>& in
 }  // namespace
 
 FrameToMap::FrameToMap(MappingConfig config)
-    : config_(config), map_(config.map), filter_(config.dynamic), huber_(config.huber_m) {}
+    : config_(config),
+      helper_(config.threads >= 2 ? std::make_unique<parallel::HelperThread>("saloam-mapping2") : nullptr),
+      map_(config.map),
+      filter_(config.dynamic),
+      huber_(config.huber_m) {}
 
 void FrameToMap::set_pose(const Eigen::Isometry3d& T) {
   const Eigen::Quaterniond q(T.rotation());
@@ -84,47 +88,14 @@ void FrameToMap::process(const MappingInput& input, MappingOutput& out) {
     out.degeneracy.axes = kAllAxes;
   } else {
     const bool semantic = features.mode == features::FeatureMode::kSemantic;
-    // 3. (first, so that the local map can be cut to where they are) Down-sample the scan's
-    //    features.
-    auto stage = Clock::now();
-    downsample(features, semantic);
-    out.timings.downsample_ms = elapsed_ms(stage);
-    // 2. The window follows the sensor; the local map around it, one k-d tree per group and kind.
-    stage = Clock::now();
-    const bool first = map_.allocated_cubes() == 0;
-    out.map.cubes_freed = static_cast<std::uint32_t>(map_.recentre(T_world_lidar.translation()));
-    map_.local_slots(T_world_lidar.translation(), slots_);
-    build_local_map(T_world_lidar, semantic);
-    out.timings.prepare_ms = elapsed_ms(stage);
-    // 4. Match and solve.
-    edge_supported_.assign(edges_.size(), 0);
-    plane_supported_.assign(planes_.size(), 0);
-    if (first && !input.sweep_motion_known) {
-      // Nothing to register against and a sweep that would enter the map distorted: wait.
-      out.status |= kMappingNotInserted;
-    } else if (first) {
-      out.status |= kMappingFirstScan;
-    } else if (local_.size(map::FeatureKind::kEdge) > config_.min_local_edges &&
-               local_.size(map::FeatureKind::kPlane) > config_.min_local_planes) {
-      solve(T_world_lidar, semantic, out);
-    } else {
-      out.status |= kMappingMapTooSmall;
-      out.degeneracy.axes = kAllAxes;
-    }
-    // 5. Update the correction.
-    T_world_odom_ = T_world_lidar * odometry.T_odom_lidar.inverse();
-    T_world_odom_ = odometry::make_isometry(Eigen::Quaterniond(T_world_odom_.rotation()).normalized(),
-                                            T_world_odom_.translation());
+    // Steps 2-5 here; what the scan saw (filter 2's range image, which they do not read) on the
+    // helper meanwhile, when there is one.
+    parallel::fork_join(
+        helper_.get(), [&] { register_scan(input, semantic, T_world_lidar, out); },
+        [&] { build_visibility(input, out.timings.visibility_ms); });
     // 6. Dynamic filter 2: score the map against what this scan saw, decide the pending
     //    clusters, gate the scan's movable features.
-    stage = Clock::now();
-    if (config_.dynamic.enabled) {
-      visibility_.build(input.scan, input.labels, odometry.T_prev_curr, input.use_firing_times, config_.visibility);
-    } else {
-      visibility_.clear();
-    }
-    out.timings.visibility_ms = elapsed_ms(stage);
-    stage = Clock::now();
+    auto stage = Clock::now();
     filter_.update_map(map_, slots_, T_world_lidar, visibility_, out.dynamic);
     for (auto& points : insert_) points.clear();
     filter_.decide_pending(T_world_lidar, visibility_, insert_, out.dynamic);
@@ -154,6 +125,56 @@ void FrameToMap::process(const MappingInput& input, MappingOutput& out) {
   out.map.planes = static_cast<std::uint32_t>(map_.point_count(map::FeatureKind::kPlane));
   out.map.cubes = static_cast<std::uint32_t>(map_.allocated_cubes());
   out.timings.total_ms = elapsed_ms(start);
+}
+
+// Steps 2-5 of the method (docs/mapping.md): the local map, match and solve, the new correction.
+void FrameToMap::register_scan(const MappingInput& input, bool semantic, Eigen::Isometry3d& T_world_lidar,
+                               MappingOutput& out) {
+  const odometry::OdometryOutput& odometry = input.odometry;
+  const features::FeatureSet& features = odometry.features;
+  // 3. (first, so that the local map can be cut to where they are) Down-sample the scan's
+  //    features.
+  auto stage = Clock::now();
+  downsample(features, semantic);
+  out.timings.downsample_ms = elapsed_ms(stage);
+  // 2. The window follows the sensor; the local map around it, one k-d tree per group and kind.
+  stage = Clock::now();
+  const bool first = map_.allocated_cubes() == 0;
+  out.map.cubes_freed = static_cast<std::uint32_t>(map_.recentre(T_world_lidar.translation()));
+  map_.local_slots(T_world_lidar.translation(), slots_);
+  build_local_map(T_world_lidar, semantic);
+  out.timings.prepare_ms = elapsed_ms(stage);
+  // 4. Match and solve.
+  edge_supported_.assign(edges_.size(), 0);
+  plane_supported_.assign(planes_.size(), 0);
+  if (first && !input.sweep_motion_known) {
+    // Nothing to register against and a sweep that would enter the map distorted: wait.
+    out.status |= kMappingNotInserted;
+  } else if (first) {
+    out.status |= kMappingFirstScan;
+  } else if (local_.size(map::FeatureKind::kEdge) > config_.min_local_edges &&
+             local_.size(map::FeatureKind::kPlane) > config_.min_local_planes) {
+    solve(T_world_lidar, semantic, out);
+  } else {
+    out.status |= kMappingMapTooSmall;
+    out.degeneracy.axes = kAllAxes;
+  }
+  // 5. Update the correction.
+  T_world_odom_ = T_world_lidar * odometry.T_odom_lidar.inverse();
+  T_world_odom_ = odometry::make_isometry(Eigen::Quaterniond(T_world_odom_.rotation()).normalized(),
+                                          T_world_odom_.translation());
+}
+
+// What the scan saw, for filter 2; reads only `input` and writes only the image (and `ms`).
+void FrameToMap::build_visibility(const MappingInput& input, double& ms) {
+  const auto start = Clock::now();
+  if (config_.dynamic.enabled) {
+    visibility_.build(input.scan, input.labels, input.odometry.T_prev_curr, input.use_firing_times,
+                      config_.visibility);
+  } else {
+    visibility_.clear();
+  }
+  ms = elapsed_ms(start);
 }
 
 void FrameToMap::build_local_map(const Eigen::Isometry3d& T_world_lidar, bool semantic) {

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <ceres/loss_function.h>
@@ -18,10 +19,14 @@
 #include "core/mapping/mapping_output.hpp"
 #include "core/mapping/visibility_image.hpp"
 #include "core/odometry/degeneracy.hpp"
+#include "core/parallel/helper_thread.hpp"
 
 namespace saloam::mapping {
 
 struct MappingConfig {
+  /// 2: filter 2's visibility image is built on a helper thread while the scan is registered
+  /// (neither reads the other's result: same map, same poses); 1: all on the mapping thread.
+  std::uint32_t threads = 2;
   map::CubeMapConfig map;                 ///< cube window, local map, map voxels
   float edge_voxel_m = 0.4F;              ///< down-sampling of the scan's edges before matching (A-LOAM), m
   float plane_voxel_m = 0.8F;             ///< ... of its planes (A-LOAM), m
@@ -79,11 +84,14 @@ class FrameToMap {
   Correspondence& match(std::vector<Correspondence>& matches, std::size_t i, const Eigen::Vector3f& query, bool edge,
                         semantic::LabelGroup group, const Eigen::Vector3d& sensor);
   void mark_support(const Eigen::Isometry3d& T_world_lidar);
+  void register_scan(const MappingInput& input, bool semantic, Eigen::Isometry3d& T_world_lidar, MappingOutput& out);
+  void build_visibility(const MappingInput& input, double& ms);
   void build_candidates(const MappingInput& input, const Eigen::Isometry3d& T_world_lidar, bool semantic);
   void set_pose(const Eigen::Isometry3d& T);
   Eigen::Isometry3d pose() const;
 
   MappingConfig config_;
+  std::unique_ptr<parallel::HelperThread> helper_;  // threads >= 2
   map::CubeMap map_;
   DynamicFilter filter_;
   LocalMap local_;

@@ -108,6 +108,9 @@ void bind_dynamic_filter(ConfigVisitor& v, mapping::DynamicFilterConfig& c) {
 void bind_mapping(ConfigVisitor& v, pipeline::PipelineConfig& p) {
   mapping::MappingConfig& c = p.mapping;
   v.value("enabled", p.mapping_enabled, "Off: the poses are odometry alone (dead reckoning)");
+  v.value("threads", c.threads, 1U, 2U,
+          "2: filter 2's visibility image is built on a helper thread while the scan is registered (same map and "
+          "poses); 1: all on the mapping thread");
   v.value("edge_voxel_m", c.edge_voxel_m, 0.01F, 10.0F, "Down-sampling of the scan's edges before matching, m");
   v.value("plane_voxel_m", c.plane_voxel_m, 0.01F, 10.0F, "... of its planes, m");
   v.value("max_fifth_squared_m2", c.max_fifth_squared_m2, 0.01F, 100.0F,

@@ -26,6 +26,7 @@ struct DriveOptions {
   features::FeatureMode mode = features::FeatureMode::kSemantic;
   bool movable_features = false;
   bool dynamic_filter = true;
+  std::uint32_t threads = 2;  ///< MappingConfig::threads
   odometry::Vector6d drift_per_scan = odometry::Vector6d::Zero();  ///< added to odometry, (rho, phi)
 };
 
@@ -49,6 +50,7 @@ DriveResult drive(const DriveOptions& o) {
   odometry::LidarOdometry odometry(odometry_config);
   MappingConfig config;
   config.dynamic.enabled = o.dynamic_filter;
+  config.threads = o.threads;
   FrameToMap mapping(config);
 
   DriveResult result;
@@ -189,9 +191,14 @@ TEST(FrameToMap, IsDeterministic) {
   options.movable_features = true;
   const DriveResult a = drive(options);
   const DriveResult b = drive(options);
+  options.threads = 1;  // the visibility image on the mapping thread itself: the same map and poses
+  const DriveResult single = drive(options);
   for (std::size_t k = 0; k < a.mapped.size(); ++k) {
     EXPECT_TRUE(a.mapped[k].matrix() == b.mapped[k].matrix()) << "scan " << k;
     EXPECT_EQ(a.outputs[k].map.planes, b.outputs[k].map.planes);
+    EXPECT_TRUE(a.mapped[k].matrix() == single.mapped[k].matrix()) << "scan " << k << ", one thread";
+    EXPECT_EQ(a.outputs[k].map.planes, single.outputs[k].map.planes);
+    EXPECT_EQ(a.outputs[k].dynamic.seen_through, single.outputs[k].dynamic.seen_through);
   }
 }
 

@@ -209,6 +209,7 @@ int run_all(const Options& o) {
   summary.wall_s = elapsed_s();
   summary.reader_cpu_s = run::thread_cpu_s();
   pipeline.join();
+  summary.process_cpu_s = run::process_cpu_s();
   progress.done();
   summary.rss_end_kb = run::resident_kb();
   summary.stats = pipeline.stats();

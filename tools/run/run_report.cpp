@@ -53,11 +53,16 @@ std::uint64_t resident_kb() {
   return 0;
 }
 
-double thread_cpu_s() {
+namespace {
+double cpu_s(clockid_t clock) {
   timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  clock_gettime(clock, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
+}  // namespace
+
+double thread_cpu_s() { return cpu_s(CLOCK_THREAD_CPUTIME_ID); }
+double process_cpu_s() { return cpu_s(CLOCK_PROCESS_CPUTIME_ID); }
 
 const mapping::MappingOutput* RunReport::report_of(std::uint64_t index) const {
   const auto it = std::lower_bound(reports_.begin(), reports_.end(), index,
@@ -163,12 +168,18 @@ void RunReport::write(const std::filesystem::path& dir, const std::optional<Eige
   const double odometry_cpu_ms = 1e3 * summary.stats.odometry_cpu_s / scans;
   const double mapping_cpu_ms = reports_.empty() ? 0.0 : 1e3 * summary.stats.mapping_cpu_s / static_cast<double>(reports_.size());
   const double reader_cpu_ms = 1e3 * summary.reader_cpu_s / scans;
-  // Two free cores, three threads: the busiest thread, or the total shared by two cores.
-  const double bound = std::min(1e3 / std::max({odometry_cpu_ms, mapping_cpu_ms, reader_cpu_ms, 1e-3}),
-                                2e3 / std::max(odometry_cpu_ms + mapping_cpu_ms + reader_cpu_ms, 1e-3));
+  // The labeller's and mapping's helper threads (and start-up): the rest of the process's CPU.
+  const double helper_cpu_ms =
+      std::max(0.0, 1e3 * (summary.process_cpu_s - summary.reader_cpu_s - summary.stats.odometry_cpu_s -
+                           summary.stats.mapping_cpu_s) / scans);
+  // Two free cores: the busiest thread, or the total shared by two cores.
+  const double bound =
+      std::min(1e3 / std::max({odometry_cpu_ms, mapping_cpu_ms, reader_cpu_ms, 1e-3}),
+               2e3 / std::max(odometry_cpu_ms + mapping_cpu_ms + reader_cpu_ms + helper_cpu_ms, 1e-3));
   json["reader_thread_cpu_ms_per_scan"] = reader_cpu_ms;
   json["odometry_thread_cpu_ms_per_scan"] = odometry_cpu_ms;
   json["mapping_thread_cpu_ms_per_scan"] = mapping_cpu_ms;
+  json["helper_threads_cpu_ms_per_scan"] = helper_cpu_ms;
   json["cpu_bound_scans_per_s"] = bound;
   std::size_t held = 0, degenerate = 0, lagging = 0;
   for (const auto& r : results_) {
@@ -183,9 +194,9 @@ void RunReport::write(const std::filesystem::path& dir, const std::optional<Eige
   std::printf("saloam-run: %s\n  %s\n", summary.input.c_str(), summary.mode.c_str());
   std::printf("  %zu scans in %.2f s: %.1f scans/s end to end; %zu mapped, %zu held, %zu degenerate, %zu lagging\n",
               results_.size(), summary.wall_s, scans_per_s, reports_.size(), held, degenerate, lagging);
-  std::printf("  CPU per scan: reader %.1f ms, odometry thread %.1f ms, mapping thread %.1f ms (bound on two free "
-              "cores: %.1f scans/s)\n",
-              reader_cpu_ms, odometry_cpu_ms, mapping_cpu_ms, bound);
+  std::printf("  CPU per scan: reader %.1f ms, odometry thread %.1f ms, mapping thread %.1f ms, helper threads %.1f ms "
+              "(bound on two free cores: %.1f scans/s)\n",
+              reader_cpu_ms, odometry_cpu_ms, mapping_cpu_ms, helper_cpu_ms, bound);
   std::printf("  %-16s %8s %8s %8s %8s\n", "stage (ms)", "mean", "p50", "p95", "max");
   for (const auto& [name, values] : stages) {
     const Stat s = stat_of(values);

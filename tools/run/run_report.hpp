@@ -20,6 +20,8 @@ namespace saloam::run {
 std::uint64_t resident_kb();
 /// CPU time of the calling thread, s.
 double thread_cpu_s();
+/// CPU time of the whole process so far, s.
+double process_cpu_s();
 
 struct RunSummary {
   std::string input;             ///< what was run
@@ -28,6 +30,7 @@ struct RunSummary {
   std::uint64_t rss_at_500_kb = 0;  ///< RSS when the 500th result came (0 if fewer scans)
   std::uint64_t rss_end_kb = 0;
   double reader_cpu_s = 0.0;     ///< CPU of the thread that reads and decodes the input and takes the results, s
+  double process_cpu_s = 0.0;    ///< CPU of the whole process once the pipeline has stopped (helpers included), s
   std::size_t map_points = 0;
   std::size_t ghost_points = 0;  ///< map points whose ground truth is a moving id
   bool have_truth = false;       ///< ghost_points is meaningful
