@@ -2,6 +2,8 @@
 
 #include <pthread.h>
 
+#include <cassert>
+
 namespace saloam::parallel {
 
 HelperThread::HelperThread(std::string name) : name_(std::move(name)), thread_([this] { loop(); }) {}
@@ -19,6 +21,7 @@ HelperThread::~HelperThread() {
 void HelperThread::start(void* task, void (*call)(void*)) {
   {
     const std::lock_guard lock(mutex_);
+    assert(task_ == nullptr && "one task at a time: wait() before the next run()");
     task_ = task;
     call_ = call;
     error_ = nullptr;
