@@ -138,21 +138,4 @@ bool VisibilityImage::lookup(const Eigen::Vector3f& p_end, VisibilitySample& sam
   return true;
 }
 
-void VisibilityImage::swap(VisibilityImage& other) noexcept {
-  std::swap(rows_, other.rows_);
-  std::swap(columns_, other.columns_);
-  std::swap(columns_per_rad_, other.columns_per_rad_);
-  std::swap(returns_, other.returns_);
-  std::swap(has_labels_, other.has_labels_);
-  std::swap(use_time_, other.use_time_);
-  pixels_.swap(other.pixels_);
-  ring_elevation_rad_.swap(other.ring_elevation_rad_);
-  ring_row_.swap(other.ring_row_);
-  T_fire_end_.swap(other.T_fire_end_);
-  column_time_sum_.swap(other.column_time_sum_);
-  column_count_.swap(other.column_count_);
-  ring_elevation_sum_.swap(other.ring_elevation_sum_);
-  ring_samples_.swap(other.ring_samples_);
-}
-
 }  // namespace saloam::mapping

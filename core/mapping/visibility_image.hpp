@@ -59,8 +59,6 @@ class VisibilityImage {
   int rows() const { return rows_; }
   int columns() const { return columns_; }
 
-  /// MappingInput is moved through a queue by swapping: no allocation in steady state.
-  void swap(VisibilityImage& other) noexcept;
 
  private:
   struct Pixel {

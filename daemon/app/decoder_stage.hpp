@@ -49,7 +49,6 @@ class DecoderStage {
   /// Scans assembled into a buffer that came back from the labeller.
   std::uint64_t buffers_reused() const { return spares_->counters().popped; }
   bool first_scan_decoded() const { return scans_emitted() > 0; }
-  std::uint64_t packets_popped() const { return packets_->counters().popped; }
 
  private:
   void run(std::stop_token stop);

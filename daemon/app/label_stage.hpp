@@ -24,7 +24,6 @@ class LabelStage {
   void stop() { thread_.stop(); }
 
   std::uint64_t label_failures() const { return label_failures_.load(std::memory_order_relaxed); }
-  std::uint64_t scans_labelled() const { return scans_.counters().popped; }
   /// The label source of the scan with this sequence (recent scans only).
   LabelSource label_source_of(std::uint64_t scan_sequence) const;
   LabelSource last_label_source() const { return static_cast<LabelSource>(last_source_.load(std::memory_order_relaxed)); }

@@ -19,7 +19,6 @@ class SensorPresence {
 
   bool present() const { return present_; }
   bool ever_seen() const { return ever_seen_; }
-  std::int64_t last_packet_ns() const { return last_packet_ns_; }
   std::uint64_t losses() const { return losses_; }
 
  private:
