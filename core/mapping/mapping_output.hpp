@@ -3,7 +3,6 @@
 
 #include <cstdint>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -34,19 +33,6 @@ struct MappingInput {
   /// first scan and scans after a gap are deskewed with a guess (no motion, or a prediction):
   /// they are registered but not inserted, so that a distorted sweep never becomes map.
   bool sweep_motion_known = true;
-
-  /// Swaps every buffer (the pipeline's queues move inputs by swapping: no allocation in
-  /// steady state).
-  void swap(MappingInput& other) noexcept {
-    std::swap(index, other.index);
-    std::swap(sweep_motion_known, other.sweep_motion_known);
-    std::swap(use_firing_times, other.use_firing_times);
-    std::swap(odometry, other.odometry);
-    scan.swap(other.scan);
-    labels.swap(other.labels);
-    truth_labels.swap(other.truth_labels);
-  }
-  friend void swap(MappingInput& a, MappingInput& b) noexcept { a.swap(b); }
 };
 
 /// Why the mapping result is what it is (bit set; 0 = a normal solve).

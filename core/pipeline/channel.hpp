@@ -1,9 +1,10 @@
 #pragma once
 // A bounded queue between two threads: core/ring's SpscRing with a way to wait (C++20 atomic
 // wait/notify) for the offline (lockstep) mode, and its plain non-blocking operations for the
-// real-time mode. Items move by swapping (Swapped<T>, and a swap(T&, T&) found by ADL), so that
-// the producer gets an old buffer back for each item it hands over and the consumer gives its
-// old one back: no allocation in steady state.
+// real-time mode. Items move by swapping (Swapped<T>: std::swap, three moves, or a swap found by
+// ADL), so that the producer gets an old buffer back for each item it hands over and the
+// consumer gives its old one back: no allocation in steady state (a vector's move only takes its
+// buffer).
 
 #include <atomic>
 #include <cstdint>

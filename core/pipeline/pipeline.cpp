@@ -158,7 +158,7 @@ void Pipeline::odometry_step(ScanInput& input, std::uint64_t index, mapping::Map
                                                          : std::span<const std::uint32_t>();
   to_mapping.index = index;
   odometry_.estimate(input.scan, labels, input.label_kind, to_mapping.odometry);
-  to_mapping.scan.swap(input.scan);
+  std::swap(to_mapping.scan, input.scan);
   to_mapping.labels.swap(input.labels);
   if (!labelled) to_mapping.labels.clear();
   to_mapping.truth_labels.swap(input.truth_labels);

@@ -64,14 +64,6 @@ struct ScanInput {
   preprocess::LabelKind label_kind = preprocess::LabelKind::kNone;
   /// Ground truth per point, for evaluation only (ghost counts); may be empty.
   std::vector<std::uint32_t> truth_labels;
-
-  friend void swap(ScanInput& a, ScanInput& b) noexcept {
-    using std::swap;
-    a.scan.swap(b.scan);
-    a.labels.swap(b.labels);
-    swap(a.label_kind, b.label_kind);
-    a.truth_labels.swap(b.truth_labels);
-  }
 };
 
 /// What the pipeline publishes for each scan.
@@ -90,13 +82,6 @@ struct ScanResult {
   preprocess::FilterCounters filter;
   std::uint32_t edges = 0;             ///< less-sharp edges handed to mapping
   std::uint32_t planes = 0;            ///< less-flat planes handed to mapping
-
-  friend void swap(ScanResult& a, ScanResult& b) noexcept {
-    // Small and fixed-size: a plain three-way exchange through a temporary.
-    ScanResult t = a;
-    a = b;
-    b = t;
-  }
 };
 
 struct PipelineStats {

@@ -3,7 +3,6 @@
 
 #include <cstdint>
 #include <string_view>
-#include <utility>
 #include <vector>
 
 #include "core/scan/lidar_point.hpp"
@@ -30,21 +29,6 @@ struct Scan {
   std::uint32_t packet_count = 0;      ///< packets that contributed at least one firing
   ScanCloseReason close_reason = ScanCloseReason::kAzimuthCut;
   std::vector<LidarPoint> points;
-
-  /// Exchanges everything, the points' buffers included (stages hand scans on by swapping, so
-  /// that buffers go round instead of being allocated per scan).
-  void swap(Scan& other) noexcept {
-    using std::swap;
-    swap(sequence, other.sequence);
-    swap(device_stamp_ns, other.device_stamp_ns);
-    swap(host_stamp_ns, other.host_stamp_ns);
-    swap(host_last_packet_ns, other.host_last_packet_ns);
-    swap(duration_ns, other.duration_ns);
-    swap(packet_count, other.packet_count);
-    swap(close_reason, other.close_reason);
-    points.swap(other.points);
-  }
-  friend void swap(Scan& a, Scan& b) noexcept { a.swap(b); }
 };
 
 }  // namespace saloam

@@ -48,6 +48,7 @@ void ScanAssembler::close(ScanCloseReason reason) {
   const bool keep = starts_at_cut_ && (reason != ScanCloseReason::kEndOfStream || config_.emit_end_of_stream_scan);
   if (!keep && !config_.emit_partial_scans) {
     ++partial_scans_dropped_;
+    recycle(std::move(scan_.points));  // the next scan fills it
     return;
   }
   scan_.close_reason = reason;
