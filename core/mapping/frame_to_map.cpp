@@ -51,18 +51,8 @@ FrameToMap::FrameToMap(MappingConfig config)
       filter_(config.dynamic),
       huber_(config.huber_m) {}
 
-void FrameToMap::set_pose(const Eigen::Isometry3d& T) {
-  const Eigen::Quaterniond q(T.rotation());
-  q_[0] = q.x();
-  q_[1] = q.y();
-  q_[2] = q.z();
-  q_[3] = q.w();
-  for (int k = 0; k < 3; ++k) t_[k] = T.translation()[k];
-}
-
 Eigen::Isometry3d FrameToMap::pose() const {
-  return odometry::make_isometry(Eigen::Quaterniond(q_[3], q_[0], q_[1], q_[2]).normalized(),
-                                 Eigen::Vector3d(t_[0], t_[1], t_[2]));
+  return odometry::make_isometry(pose_.rotation().normalized(), pose_.translation());
 }
 
 void FrameToMap::process(const MappingInput& input, MappingOutput& out) {
@@ -253,7 +243,7 @@ std::uint32_t FrameToMap::associate(const Eigen::Isometry3d& T_world_lidar, bool
       if (!c.found) continue;
       problem.AddResidualBlock(edge ? residuals::EdgeResidual::Create(p_lidar, c.line.a, c.line.b)
                                     : residuals::PlaneResidual::Create(p_lidar, c.plane.n, c.plane.d),
-                               &huber_, q_, t_);
+                               &huber_, pose_.q(), pose_.t());
       ++(edge ? counts.edges : counts.planes);
       ++counts.per_group[group_index(p)];
     }
@@ -262,7 +252,7 @@ std::uint32_t FrameToMap::associate(const Eigen::Isometry3d& T_world_lidar, bool
 }
 
 void FrameToMap::solve(Eigen::Isometry3d& T_world_lidar, bool semantic, MappingOutput& out) {
-  set_pose(T_world_lidar);
+  pose_.set(T_world_lidar);
   edge_matches_.assign(edges_.size(), Correspondence{});
   plane_matches_.assign(planes_.size(), Correspondence{});
   for (std::uint32_t round = 0; round < config_.rounds; ++round) {
@@ -274,8 +264,7 @@ void FrameToMap::solve(Eigen::Isometry3d& T_world_lidar, bool semantic, MappingO
     // bookkeeping checks cost more than the residuals themselves.
     problem_options.disable_all_safety_checks = true;
     ceres::Problem problem(problem_options);
-    problem.AddParameterBlock(q_, 4, &quaternion_manifold_);
-    problem.AddParameterBlock(t_, 3);
+    pose_.add_to(problem);
     odometry::CorrespondenceCounts counts;
     const std::uint32_t found = associate(pose(), semantic, problem, counts);
     out.correspondences = counts;
@@ -283,7 +272,7 @@ void FrameToMap::solve(Eigen::Isometry3d& T_world_lidar, bool semantic, MappingO
     if (found == 0) {
       out.status |= kMappingNoCorrespondences;
       out.degeneracy.axes = kAllAxes;
-      if (round == 0) set_pose(T_world_lidar);  // later rounds keep the previous estimate
+      if (round == 0) pose_.set(T_world_lidar);  // later rounds keep the previous estimate
       break;
     }
     if (found < config_.warn_below_correspondences) out.status |= kMappingFewCorrespondences;
@@ -300,14 +289,14 @@ void FrameToMap::solve(Eigen::Isometry3d& T_world_lidar, bool semantic, MappingO
       out.status |= kMappingSolverFailed;
       out.degeneracy.axes = kAllAxes;
       out.solved = false;
-      set_pose(T_world_lidar);
+      pose_.set(T_world_lidar);
       break;
     }
     out.solved = true;
     if (round + 1 == config_.rounds) {
       stage = Clock::now();
       const auto information_world =
-          odometry::scaled_information(problem, q_, t_, config_.degeneracy.rotation_lever_m);
+          odometry::scaled_information(problem, pose_.q(), pose_.t(), config_.degeneracy.rotation_lever_m);
       out.information = to_lidar_frame(information_world, pose().rotation());
       out.degeneracy = odometry::analyse_degeneracy(out.information, config_.degeneracy);
       if (out.degeneracy.axes != 0) out.status |= kMappingDegenerate;

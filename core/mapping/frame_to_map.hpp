@@ -9,7 +9,6 @@
 #include <vector>
 
 #include <ceres/loss_function.h>
-#include <ceres/manifold.h>
 
 #include "core/features/voxel_filter.hpp"
 #include "core/map/cube_map.hpp"
@@ -20,6 +19,7 @@
 #include "core/mapping/visibility_image.hpp"
 #include "core/odometry/degeneracy.hpp"
 #include "core/parallel/helper_thread.hpp"
+#include "core/residuals/pose_parameters.hpp"
 
 namespace saloam::mapping {
 
@@ -87,7 +87,6 @@ class FrameToMap {
   void register_scan(const MappingInput& input, bool semantic, Eigen::Isometry3d& T_world_lidar, MappingOutput& out);
   void build_visibility(const MappingInput& input, double& ms);
   void build_candidates(const MappingInput& input, const Eigen::Isometry3d& T_world_lidar, bool semantic);
-  void set_pose(const Eigen::Isometry3d& T);
   Eigen::Isometry3d pose() const;
 
   MappingConfig config_;
@@ -96,10 +95,8 @@ class FrameToMap {
   DynamicFilter filter_;
   LocalMap local_;
   Eigen::Isometry3d T_world_odom_ = Eigen::Isometry3d::Identity();
-  ceres::EigenQuaternionManifold quaternion_manifold_;
   ceres::HuberLoss huber_;
-  double q_[4] = {0.0, 0.0, 0.0, 1.0};  // T_world_lidar in Ceres' parameter blocks (x y z w)
-  double t_[3] = {0.0, 0.0, 0.0};
+  residuals::PoseParameters pose_;  // T_world_lidar in Ceres' parameter blocks
 
   // Scratch, reused from scan to scan.
   std::vector<std::uint32_t> slots_;

@@ -31,17 +31,8 @@ std::size_t FrameToFrame::group_of(const features::FeaturePoint& p, features::Fe
                                                   : static_cast<std::size_t>(semantic::LabelGroup::kInvalid);
 }
 
-void FrameToFrame::set_motion(const Eigen::Isometry3d& T_prev_curr) {
-  const Eigen::Quaterniond q(T_prev_curr.rotation());
-  q_[0] = q.x();
-  q_[1] = q.y();
-  q_[2] = q.z();
-  q_[3] = q.w();
-  for (int k = 0; k < 3; ++k) t_[k] = T_prev_curr.translation()[k];
-}
-
 Eigen::Isometry3d FrameToFrame::motion() const {
-  return make_isometry(Eigen::Quaterniond(q_[3], q_[0], q_[1], q_[2]), Eigen::Vector3d(t_[0], t_[1], t_[2]));
+  return make_isometry(motion_.rotation(), motion_.translation());
 }
 
 void FrameToFrame::reset() {
@@ -87,7 +78,7 @@ bool FrameToFrame::register_scan(const features::FeatureSet& current, std::int64
 
   sweep_ = velocity_;  // motion within this sweep, for deskew
   if (has_reference_) {
-    set_motion(velocity_);  // constant velocity: the initial guess
+    motion_.set(velocity_);  // constant velocity: the initial guess
     if (!config_.deskew) {
       associate_and_solve(current, false, out);
     } else if (config_.deskew_model == DeskewModel::kJointAloam) {
@@ -108,10 +99,10 @@ bool FrameToFrame::register_scan(const features::FeatureSet& current, std::int64
     }
   } else if (!started_) {
     out.status |= kOdometryFirstScan;  // the odometry frame is this scan's end
-    set_motion(Eigen::Isometry3d::Identity());
+    motion_.set(Eigen::Isometry3d::Identity());
   } else {
     out.status |= kOdometryPredicted;  // after held scans: predict across the gap
-    set_motion(scale_motion(velocity_, static_cast<double>(held_since_used_ + 1)));
+    motion_.set(scale_motion(velocity_, static_cast<double>(held_since_used_ + 1)));
   }
   out.T_prev_curr = motion();
   T_odom_lidar_ = T_odom_lidar_ * out.T_prev_curr;
@@ -154,8 +145,7 @@ void FrameToFrame::associate_and_solve(const features::FeatureSet& query, bool p
     problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     ceres::Problem problem(problem_options);
-    problem.AddParameterBlock(q_, 4, &quaternion_manifold_);
-    problem.AddParameterBlock(t_, 3);
+    motion_.add_to(problem);
 
     const SweepMotion estimate(motion());
     CorrespondenceCounts counts;
@@ -169,7 +159,7 @@ void FrameToFrame::associate_and_solve(const features::FeatureSet& query, bool p
       Eigen::Vector3d a, b;
       if (!edge_reference_[g].find_line(query_of(p, s), gates, a, b)) continue;
       if ((a - b).squaredNorm() < 1e-12) continue;
-      problem.AddResidualBlock(residuals::EdgeResidual::Create(position(p), a, b, s), &huber_, q_, t_);
+      problem.AddResidualBlock(residuals::EdgeResidual::Create(position(p), a, b, s), &huber_, motion_.q(), motion_.t());
       ++counts.edges;
       ++counts.per_group[g];
     }
@@ -180,7 +170,7 @@ void FrameToFrame::associate_and_solve(const features::FeatureSet& query, bool p
       Eigen::Vector3d j, l, m;
       if (!plane_reference_[g].find_plane(query_of(p, s), gates, j, l, m)) continue;
       if ((j - l).cross(j - m).squaredNorm() < 1e-12) continue;  // collinear: no plane
-      problem.AddResidualBlock(residuals::PlaneResidual::Create(position(p), j, l, m, s), &huber_, q_, t_);
+      problem.AddResidualBlock(residuals::PlaneResidual::Create(position(p), j, l, m, s), &huber_, motion_.q(), motion_.t());
       ++counts.planes;
       ++counts.per_group[g];
     }
@@ -205,13 +195,13 @@ void FrameToFrame::associate_and_solve(const features::FeatureSet& query, bool p
     out.timings.solve_ms += elapsed_ms(solve_start);
     if (!summary.IsSolutionUsable()) {
       out.status |= kOdometrySolverFailed | kOdometryPredicted;
-      set_motion(initial_guess);
+      motion_.set(initial_guess);
       return;
     }
 
     if (round + 1 == rounds) {
       const auto degeneracy_start = Clock::now();
-      const auto information = scaled_information(problem, q_, t_, config_.degeneracy.rotation_lever_m);
+      const auto information = scaled_information(problem, motion_.q(), motion_.t(), config_.degeneracy.rotation_lever_m);
       out.degeneracy = analyse_degeneracy(information, config_.degeneracy);
       if (out.degeneracy.axes != 0) out.status |= kOdometryDegenerate;
       out.timings.degeneracy_ms = elapsed_ms(degeneracy_start);

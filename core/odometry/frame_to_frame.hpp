@@ -7,12 +7,12 @@
 #include <cstdint>
 
 #include <ceres/loss_function.h>
-#include <ceres/manifold.h>
 #include <ceres/problem.h>
 
 #include "core/odometry/degeneracy.hpp"
 #include "core/odometry/feature_index.hpp"
 #include "core/odometry/odometry_output.hpp"
+#include "core/residuals/pose_parameters.hpp"
 
 namespace saloam::odometry {
 
@@ -83,16 +83,13 @@ class FrameToFrame {
   /// sweep fractions go into the residuals (A-LOAM), else they are rigid in the sweep-end frame.
   void associate_and_solve(const features::FeatureSet& query, bool per_point_time, OdometryOutput& out);
   void build_reference(const features::FeatureSet& deskewed);
-  void set_motion(const Eigen::Isometry3d& T_prev_curr);
   Eigen::Isometry3d motion() const;
 
   OdometryConfig config_;
-  ceres::EigenQuaternionManifold quaternion_manifold_;
   ceres::HuberLoss huber_;
   // The estimate of the current sweep's end in the previous sweep's end frame (A-LOAM para_q,
   // para_t), in Ceres' parameter blocks.
-  double q_[4] = {0.0, 0.0, 0.0, 1.0};
-  double t_[3] = {0.0, 0.0, 0.0};
+  residuals::PoseParameters motion_;
 
   bool started_ = false;  // a scan defined the odometry frame
   bool has_reference_ = false;
