@@ -48,13 +48,19 @@ std::vector<kitti::KittiPoint> synthetic_scan(int seed, const Eigen::Isometry3d&
   return points;
 }
 
-TEST(Kitti2Pcap, PointsOnLaserConesComeBackWithinMillimetres) {
-  const auto dir = temp_dir("synthetic");
-  for (int s = 0; s < 3; ++s) {
+// Scans 0 .. count-1 of synthetic_scan as dir/velodyne/NNNNNN.bin.
+void write_synthetic_scans(const std::filesystem::path& dir, int count,
+                           const Eigen::Isometry3d& T_start_end = Eigen::Isometry3d::Identity()) {
+  for (int s = 0; s < count; ++s) {
     char name[32];
     std::snprintf(name, sizeof(name), "%06d.bin", s);
-    kitti::write_velodyne_bin(dir / "velodyne" / name, synthetic_scan(s));
+    kitti::write_velodyne_bin(dir / "velodyne" / name, synthetic_scan(s, T_start_end));
   }
+}
+
+TEST(Kitti2Pcap, PointsOnLaserConesComeBackWithinMillimetres) {
+  const auto dir = temp_dir("synthetic");
+  write_synthetic_scans(dir, 3);
   ConvertConfig config;
   config.velodyne_dir = dir / "velodyne";
   config.pcap = dir / "synthetic.pcap";
@@ -88,11 +94,7 @@ Eigen::Isometry3d known_motion(double scale = 1.0) {
 TEST(Kitti2Pcap, MotionCompensatedScanGivesBackItsMotionAndPoints) {
   const auto dir = temp_dir("moving");
   const Eigen::Isometry3d motion = known_motion();
-  for (int s = 0; s < 2; ++s) {
-    char name[32];
-    std::snprintf(name, sizeof(name), "%06d.bin", s);
-    kitti::write_velodyne_bin(dir / "velodyne" / name, synthetic_scan(s, motion));
-  }
+  write_synthetic_scans(dir, 2, motion);
   ConvertConfig config;
   config.velodyne_dir = dir / "velodyne";
   config.pcap = dir / "moving.pcap";
@@ -174,8 +176,7 @@ TEST(Kitti2Pcap, RefusesWhatIsNotAKittiScan) {
     EXPECT_NE(std::string(e.what()).find("000000.bin"), std::string::npos) << e.what();
   }
   // Poses without the calibration that puts them in the LiDAR frame, and too few stamps.
-  kitti::write_velodyne_bin(dir / "velodyne" / "000000.bin", synthetic_scan(0));
-  kitti::write_velodyne_bin(dir / "velodyne" / "000001.bin", synthetic_scan(1));
+  write_synthetic_scans(dir, 2);
   {
     std::ofstream poses(dir / "poses.txt");
     poses << "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 0 0 1 0 0 0 0 1 0.8\n";
