@@ -28,28 +28,9 @@ void PublisherStage::start() {
   thread_.start([this](std::stop_token stop) { run(stop); });
 }
 
-void PublisherStage::send(const PoseEstimate& pose) {
-  if (udp_ != nullptr) udp_->publish(pose, realtime_ns());
-  if (can_ != nullptr) can_->publish(pose, monotonic_ns());
-  last_send_ns_ = monotonic_ns();
-}
-
-void PublisherStage::publish_held(std::int64_t now_ns) {
-  if (!have_pose_ || held_config_.held_period_ns <= 0 || now_ns - last_send_ns_ < held_config_.held_period_ns) return;
-  PoseEstimate held = last_pose_;
-  held.status = (held.status & ~std::uint32_t{kPoseValid}) | kPoseHeld | kPoseSensorLost;
-  held.v_world_mps.setZero();
-  held.w_lidar_radps.setZero();
-  send(held);
-  held_.store(held_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
-}
-
-void PublisherStage::publish(pipeline::ScanResult& result) {
-  PoseEstimate& pose = result.pose;
-  pose.label_source = labels_->label_source_of(pose.scan_sequence);
-  const std::int64_t origin_ns = pose.host_stamp_ns;
+void PublisherStage::send(const PoseEstimate& pose, bool measure) {
   auto record = [&](status::LatencyHistogram& histogram) {
-    if (measure_latency_) histogram.record_ns(realtime_ns() - origin_ns);
+    if (measure) histogram.record_ns(realtime_ns() - pose.host_stamp_ns);
   };
   if (udp_ != nullptr) {
     udp_->publish(pose, realtime_ns());
@@ -60,9 +41,24 @@ void PublisherStage::publish(pipeline::ScanResult& result) {
     record(latency_.can);
   }
   record(latency_.both);
-  latency_.odometry.record_ns(
-      static_cast<std::int64_t>(result.odometry_timings.pose_ms * 1e6));
   last_send_ns_ = monotonic_ns();
+}
+
+void PublisherStage::publish_held(std::int64_t now_ns) {
+  if (!have_pose_ || held_config_.held_period_ns <= 0 || now_ns - last_send_ns_ < held_config_.held_period_ns) return;
+  PoseEstimate held = last_pose_;
+  held.status = (held.status & ~std::uint32_t{kPoseValid}) | kPoseHeld | kPoseSensorLost;
+  held.v_world_mps.setZero();
+  held.w_lidar_radps.setZero();
+  send(held, false);
+  held_.store(held_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+}
+
+void PublisherStage::publish(pipeline::ScanResult& result) {
+  PoseEstimate& pose = result.pose;
+  pose.label_source = labels_->label_source_of(pose.scan_sequence);
+  send(pose, measure_latency_);
+  latency_.odometry.record_ns(static_cast<std::int64_t>(result.odometry_timings.pose_ms * 1e6));
   last_pose_ = pose;
   have_pose_ = true;
   last_status_.store(pose.status, std::memory_order_relaxed);

@@ -58,7 +58,8 @@ class PublisherStage {
  private:
   void run(std::stop_token stop);
   void publish(pipeline::ScanResult& result);
-  void send(const PoseEstimate& pose);
+  /// To every output; with `measure`, the latency from the pose's last packet to each send.
+  void send(const PoseEstimate& pose, bool measure);
   void publish_held(std::int64_t now_ns);
 
   pipeline::Pipeline* pipeline_;
