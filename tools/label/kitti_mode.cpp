@@ -30,7 +30,7 @@ int run_kitti(const KittiOptions& o, const labeller::LabellerConfig& config) {
     kitti::write_label_file(out, labels);
     std::vector<semantic::LabelWord> truth;
     if (!o.truths.empty()) truth = kitti::read_label_file(o.truths[k], points.size());
-    summary.add(bin.filename().string(), labels, labeller.timings().total_ms(), truth);
+    summary.add(bin.filename().string(), labels, labeller.timings(), truth);
   }
   summary.print();
   return 0;

@@ -17,9 +17,14 @@ std::string format_score(const semantic::LabelScore& s) {
   return out + fmt::format(" | mIoU {:.1f}", s.mean_iou_pct());
 }
 
-void LabelSummary::add(const std::string& name, std::span<const semantic::LabelWord> labels, double labeller_ms,
+void LabelSummary::add(const std::string& name, std::span<const semantic::LabelWord> labels, const labeller::LabellerTimings& timings,
                        std::span<const semantic::LabelWord> truth) {
+  const double labeller_ms = timings.total_ms();
   times_ms_.push_back(labeller_ms);
+  stage_sums_ms_.range_image_ms += timings.range_image_ms;
+  stage_sums_ms_.ground_ms += timings.ground_ms;
+  stage_sums_ms_.segments_ms += timings.segments_ms;
+  stage_sums_ms_.classify_ms += timings.classify_ms;
   points_ += labels.size();
   for (auto w : labels) ++counts_[semantic::semantic_id(w)];
   if (truth.empty()) {
@@ -61,8 +66,12 @@ void LabelSummary::print() const {
   }
   if (!times_ms_.empty()) {
     const double mean = std::accumulate(times_ms_.begin(), times_ms_.end(), 0.0) / static_cast<double>(times_ms_.size());
-    fmt::print("labeller: {:.2f} ms/scan mean, {:.2f} min, {:.2f} max (wall clock, one thread)\n", mean,
+    fmt::print("labeller: {:.2f} ms/scan mean, {:.2f} min, {:.2f} max (wall clock)\n", mean,
                *std::min_element(times_ms_.begin(), times_ms_.end()), *std::max_element(times_ms_.begin(), times_ms_.end()));
+    const double scans = static_cast<double>(times_ms_.size());
+    fmt::print("  per stage, mean ms: range image {:.2f}, ground {:.2f}, segments {:.2f}, label words {:.2f}\n",
+               stage_sums_ms_.range_image_ms / scans, stage_sums_ms_.ground_ms / scans,
+               stage_sums_ms_.segments_ms / scans, stage_sums_ms_.classify_ms / scans);
   }
   if (scored_ == 0) return;
   const double n = scored_;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/labeller/labeller.hpp"
 #include "core/semantic/label_metrics.hpp"
 
 namespace saloam::label_tool {
@@ -18,7 +19,7 @@ class LabelSummary {
  public:
   LabelSummary(bool per_scan, bool confusion) : per_scan_(per_scan), confusion_(confusion) {}
   /// One labelled scan; `truth` may be empty (no ground truth).
-  void add(const std::string& name, std::span<const semantic::LabelWord> labels, double labeller_ms,
+  void add(const std::string& name, std::span<const semantic::LabelWord> labels, const labeller::LabellerTimings& timings,
            std::span<const semantic::LabelWord> truth);
   void print() const;
   std::size_t scans() const { return times_ms_.size(); }
@@ -31,6 +32,7 @@ class LabelSummary {
   std::map<std::uint16_t, std::size_t> counts_;
   std::size_t points_ = 0;
   std::vector<double> times_ms_;
+  labeller::LabellerTimings stage_sums_ms_;  ///< summed over scans, for the per-stage means
   int scored_ = 0;
   double precision_ = 0, recall_ = 0, f1_ = 0, miou_ = 0;
   std::array<double, semantic::kScoredClassCount> iou_{};

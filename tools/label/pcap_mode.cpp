@@ -47,7 +47,7 @@ int run_pcap(const PcapOptions& o, const labeller::LabellerConfig& config) {
     kitti::write_label_file(fs::path(o.out) / name, labels);
     truth.words.clear();
     if (truth_source) truth_source->label(scan, truth);
-    summary.add(fmt::format("scan {}", scan.sequence), labels, labeller.timings().total_ms(), truth.words);
+    summary.add(fmt::format("scan {}", scan.sequence), labels, labeller.timings(), truth.words);
   });
 
   velodyne::RawPacket packet;
