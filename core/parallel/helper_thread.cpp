@@ -1,12 +1,15 @@
 #include "core/parallel/helper_thread.hpp"
 
+#include "core/parallel/background.hpp"
+
 #include <pthread.h>
 
 #include <cassert>
 
 namespace saloam::parallel {
 
-HelperThread::HelperThread(std::string name) : name_(std::move(name)), thread_([this] { loop(); }) {}
+HelperThread::HelperThread(std::string name, bool background)
+    : name_(std::move(name)), background_(background), thread_([this] { loop(); }) {}
 
 HelperThread::~HelperThread() {
   {
@@ -37,6 +40,7 @@ void HelperThread::wait() {
 
 void HelperThread::loop() {
   pthread_setname_np(pthread_self(), name_.substr(0, 15).c_str());
+  if (background_) enter_background();
   std::unique_lock lock(mutex_);
   for (;;) {
     wake_.wait(lock, [this] { return task_ != nullptr || stop_; });

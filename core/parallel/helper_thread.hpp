@@ -5,12 +5,14 @@
 //
 //   HelperThread helper("saloam-labels2");
 //   fork_join(&helper, [&] { a(); }, [&] { b(); });  // b on the helper, a here; both done after
+//   for_halves(&helper, n, [&](std::size_t begin, std::size_t end) { ... });  // a loop in two halves
 //
 // The helper sleeps between tasks on a condition variable rather than spinning: on the 2-core
 // vehicle computer a spinning helper would take the other stages' core. A task handed over
 // costs one wake-up (~10-50 us), so only tasks of a millisecond or more are worth it.
 
 #include <condition_variable>
+#include <cstddef>
 #include <exception>
 #include <mutex>
 #include <string>
@@ -21,8 +23,9 @@ namespace saloam::parallel {
 
 class HelperThread {
  public:
-  /// `name`: the thread's name in top and /proc (at most 15 characters).
-  explicit HelperThread(std::string name);
+  /// `name`: the thread's name in top and /proc (at most 15 characters). A `background` helper
+  /// enters background scheduling (background.hpp), as the thread it helps should.
+  explicit HelperThread(std::string name, bool background = false);
   ~HelperThread();  ///< waits for a running task, then stops the thread
   HelperThread(const HelperThread&) = delete;
   HelperThread& operator=(const HelperThread&) = delete;
@@ -41,6 +44,7 @@ class HelperThread {
   void loop();
 
   std::string name_;
+  bool background_;
   std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable done_;
@@ -72,6 +76,20 @@ void fork_join(HelperThread* helper, Here&& here, OnHelper&& on_helper) {
     throw;
   }
   helper->wait();
+}
+
+/// Runs body(begin, end) over [0, n) in two halves: [0, split) here, [split, n) on `helper`
+/// (all here without one). For loops whose iterations read shared inputs and write disjoint
+/// outputs: the result is the one a single thread gives. `split` defaults to the middle; pass
+/// another to balance iterations of unequal cost.
+template <typename Body>
+void for_halves(HelperThread* helper, std::size_t n, Body&& body, std::size_t split = ~std::size_t{0}) {
+  if (helper == nullptr) {
+    body(std::size_t{0}, n);
+    return;
+  }
+  const std::size_t mid = split > n ? n / 2 : split;
+  fork_join(helper, [&] { body(std::size_t{0}, mid); }, [&] { body(mid, n); });
 }
 
 }  // namespace saloam::parallel

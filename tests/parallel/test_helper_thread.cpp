@@ -55,6 +55,27 @@ TEST(HelperThread, FailuresReachTheCallerAndTheHelperStaysUsable) {
   EXPECT_EQ(value, 7);
 }
 
+TEST(HelperThread, ForHalvesCoversTheRangeOnceWithOrWithoutAHelper) {
+  HelperThread helper("test-halves");
+  for (const std::size_t n : {0UL, 1UL, 2UL, 7UL, 1000UL}) {
+    for (HelperThread* h : {&helper, static_cast<HelperThread*>(nullptr)}) {
+      std::vector<int> visits(n, 0);
+      for_halves(h, n, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) ++visits[i];
+      });
+      EXPECT_EQ(visits, std::vector<int>(n, 1)) << "n " << n << (h ? " with" : " without") << " a helper";
+    }
+  }
+  // A chosen split: the first part here, the rest on the helper.
+  std::vector<std::thread::id> by(10);
+  for_halves(&helper, by.size(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) by[i] = std::this_thread::get_id();
+  }, 3);
+  for (std::size_t i = 0; i < by.size(); ++i) {
+    EXPECT_EQ(by[i] == std::this_thread::get_id(), i < 3) << i;
+  }
+}
+
 TEST(HelperThread, ShutsDownIdleOrWithATaskHandedOver) {
   { HelperThread idle("test-idle"); }
   std::atomic<bool> ran{false};

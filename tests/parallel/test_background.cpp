@@ -1,0 +1,56 @@
+// Background scheduling: off, a thread keeps the kernel's default policy; on, it runs as
+// SCHED_BATCH (which any unprivileged thread may choose), counted; a background helper thread
+// switches itself too.
+
+#include <gtest/gtest.h>
+
+#include <pthread.h>
+#include <sched.h>
+
+#include <thread>
+
+#include "core/parallel/background.hpp"
+#include "core/parallel/helper_thread.hpp"
+
+namespace saloam::parallel {
+namespace {
+
+int policy_of_this_thread() {
+  int policy = -1;
+  sched_param param{};
+  pthread_getschedparam(pthread_self(), &policy, &param);
+  return policy;
+}
+
+// One test: the switch is process-wide, and its effect is seen on threads started after it.
+TEST(Background, OffKeepsTheDefaultOnSwitchesToBatch) {
+  ASSERT_FALSE(background_scheduling()) << "off by default (offline tools and tests)";
+  int policy = -1;
+  std::thread([&] {
+    enter_background();
+    policy = policy_of_this_thread();
+  }).join();
+  EXPECT_EQ(policy, SCHED_OTHER);
+  EXPECT_EQ(background_counts().batch, 0U);
+
+  set_background_scheduling(true);
+  std::thread([&] {
+    enter_background();
+    policy = policy_of_this_thread();
+  }).join();
+  EXPECT_EQ(policy, SCHED_BATCH);
+  EXPECT_EQ(background_counts().batch, 1U);
+  EXPECT_EQ(background_counts().refused, 0U);
+
+  HelperThread background_helper("test-bg", true), helper("test-fg");
+  int helper_policy = -1;
+  fork_join(&background_helper, [] {}, [&] { policy = policy_of_this_thread(); });
+  fork_join(&helper, [] {}, [&] { helper_policy = policy_of_this_thread(); });
+  EXPECT_EQ(policy, SCHED_BATCH);
+  EXPECT_EQ(helper_policy, SCHED_OTHER);
+  EXPECT_EQ(policy_of_this_thread(), SCHED_OTHER) << "only the threads that enter the background";
+  set_background_scheduling(false);
+}
+
+}  // namespace
+}  // namespace saloam::parallel
