@@ -24,7 +24,8 @@ void visit_in_order(std::vector<std::uint64_t>& keys, std::size_t head_size, Ord
 
 }  // namespace
 
-FeatureExtractor::FeatureExtractor(FeatureConfig config) : config_(config) {
+FeatureExtractor::FeatureExtractor(FeatureConfig config, parallel::HelperThread* helper)
+    : config_(config), helper_(helper) {
   voxel_m_.fill(config_.plane_voxel_m);
   voxel_m_[static_cast<std::size_t>(semantic::LabelGroup::kGround)] = config_.ground_voxel_m;
 }
@@ -52,10 +53,33 @@ void FeatureExtractor::extract(std::span<const preprocess::LabelledPoint> points
   candidate_.assign(n, 0);
   picked_.assign(n, 0);
   kind_.assign(n, 0);
-  for (std::size_t r = 0; r < rings; ++r) extract_ring(ring_begin_[r], ring_begin_[r + 1], out);
+  // The lower rings here, the upper ones (half of the points) on the helper into a set of their
+  // own, appended after: every vector stays ring-sorted, in the order one thread gives.
+  std::size_t split = 0;
+  while (split < rings && ring_begin_[split + 1] <= n / 2) ++split;
+  if (helper_ == nullptr) split = rings;
+  parallel::fork_join(
+      helper_, [&] { extract_rings(0, split, here_, out); },
+      [&] {
+        helper_part_.clear();
+        extract_rings(split, rings, helper_scratch_, helper_part_);
+      });
+  if (split == rings) return;
+  const auto append = [](const std::vector<FeaturePoint>& from, std::vector<FeaturePoint>& to) {
+    to.insert(to.end(), from.begin(), from.end());
+  };
+  append(helper_part_.sharp_edges, out.sharp_edges);
+  append(helper_part_.edges, out.edges);
+  append(helper_part_.flat_planes, out.flat_planes);
+  append(helper_part_.planes, out.planes);
 }
 
-void FeatureExtractor::extract_ring(std::size_t begin, std::size_t end, FeatureSet& out) {
+void FeatureExtractor::extract_rings(std::size_t first_ring, std::size_t end_ring, RingScratch& scratch,
+                                     FeatureSet& out) {
+  for (std::size_t r = first_ring; r < end_ring; ++r) extract_ring(ring_begin_[r], ring_begin_[r + 1], scratch, out);
+}
+
+void FeatureExtractor::extract_ring(std::size_t begin, std::size_t end, RingScratch& scratch, FeatureSet& out) {
   constexpr std::size_t h = kCurvatureHalfWindow;
   // A-LOAM keeps a ring when scanEndInd - scanStartInd >= 6, i.e. at least 2h + 7 points.
   if (end - begin < 2 * h + 7) return;
@@ -88,15 +112,15 @@ void FeatureExtractor::extract_ring(std::size_t begin, std::size_t end, FeatureS
               candidate_.begin() + static_cast<std::ptrdiff_t>(end), kEdgeCandidate | kPlaneCandidate);
   }
 
-  ring_planes_.clear();
+  scratch.ring_planes.clear();
   const std::size_t sectors = config_.sectors_per_ring;
   const std::size_t span = last - first;
   for (std::size_t j = 0; j < sectors; ++j) {
     const std::size_t sp = first + span * j / sectors;
     const std::size_t ep_plus_1 = first + span * (j + 1) / sectors;  // A-LOAM ep = this - 1
-    if (ep_plus_1 > sp) cull_sector(sp, ep_plus_1 - 1, out);
+    if (ep_plus_1 > sp) cull_sector(sp, ep_plus_1 - 1, scratch, out);
   }
-  voxel_filter_.run(ordered_, ring_planes_, voxel_m_, config_.mode == FeatureMode::kSemantic, out.planes);
+  scratch.voxel_filter.run(ordered_, scratch.ring_planes, voxel_m_, config_.mode == FeatureMode::kSemantic, out.planes);
 }
 
 bool FeatureExtractor::edge_ok(std::size_t i) const {
@@ -139,17 +163,19 @@ std::uint64_t FeatureExtractor::sort_key(std::size_t i) const {
   return (static_cast<std::uint64_t>(bits) << 32) | static_cast<std::uint32_t>(i);
 }
 
-void FeatureExtractor::cull_sector(std::size_t sp, std::size_t ep, FeatureSet& out) {
+void FeatureExtractor::cull_sector(std::size_t sp, std::size_t ep, RingScratch& scratch, FeatureSet& out) {
   // Only candidates that pass their test can be picked, so only they are ordered.
-  edge_order_.clear();
-  plane_order_.clear();
+  std::vector<std::uint64_t>& edge_order = scratch.edge_order;
+  std::vector<std::uint64_t>& plane_order = scratch.plane_order;
+  edge_order.clear();
+  plane_order.clear();
   for (std::size_t k = sp; k <= ep; ++k) {
-    if (edge_ok(k)) edge_order_.push_back(sort_key(k));
-    if (plane_ok(k)) plane_order_.push_back(sort_key(k));
+    if (edge_ok(k)) edge_order.push_back(sort_key(k));
+    if (plane_ok(k)) plane_order.push_back(sort_key(k));
   }
 
   std::uint32_t edges = 0;
-  visit_in_order(edge_order_, 2 * config_.max_edges_per_sector, std::greater<>(), [&](std::size_t i) {
+  visit_in_order(edge_order, 2 * config_.max_edges_per_sector, std::greater<>(), [&](std::size_t i) {
     if (picked_[i] != 0) return true;
     ++edges;
     if (edges <= config_.max_sharp_per_sector) {
@@ -168,7 +194,7 @@ void FeatureExtractor::cull_sector(std::size_t sp, std::size_t ep, FeatureSet& o
 
   std::uint32_t flats = 0;
   if (config_.max_flat_per_sector > 0) {
-    visit_in_order(plane_order_, 4 * config_.max_flat_per_sector, std::less<>(), [&](std::size_t i) {
+    visit_in_order(plane_order, 4 * config_.max_flat_per_sector, std::less<>(), [&](std::size_t i) {
       if (picked_[i] != 0) return true;
       kind_[i] = -1;
       out.flat_planes.push_back(ordered_[i]);
@@ -180,7 +206,7 @@ void FeatureExtractor::cull_sector(std::size_t sp, std::size_t ep, FeatureSet& o
   }
 
   for (std::size_t i = sp; i <= ep; ++i) {
-    if (kind_[i] <= 0 && (candidate_[i] & kPlaneCandidate) != 0) ring_planes_.push_back(static_cast<std::uint32_t>(i));
+    if (kind_[i] <= 0 && (candidate_[i] & kPlaneCandidate) != 0) scratch.ring_planes.push_back(static_cast<std::uint32_t>(i));
   }
 }
 

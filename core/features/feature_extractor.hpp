@@ -9,6 +9,7 @@
 #include "core/features/candidates.hpp"
 #include "core/features/feature_set.hpp"
 #include "core/features/voxel_filter.hpp"
+#include "core/parallel/helper_thread.hpp"
 
 namespace saloam::features {
 
@@ -35,7 +36,9 @@ inline constexpr std::size_t kCurvatureHalfWindow = 5;
 
 class FeatureExtractor {
  public:
-  explicit FeatureExtractor(FeatureConfig config = {});
+  /// With a `helper` (which must outlive this), the upper rings are extracted on it: the same
+  /// features as on one thread.
+  explicit FeatureExtractor(FeatureConfig config = {}, parallel::HelperThread* helper = nullptr);
   const FeatureConfig& config() const { return config_; }
 
   /// Extracts the features of one filtered scan (any point order; rings are read from the
@@ -43,17 +46,26 @@ class FeatureExtractor {
   void extract(std::span<const preprocess::LabelledPoint> points, std::uint64_t scan_sequence, FeatureSet& out);
 
  private:
-  void extract_ring(std::size_t begin, std::size_t end, FeatureSet& out);
-  void cull_sector(std::size_t sp, std::size_t ep, FeatureSet& out);
+  // What one thread needs of its own to extract rings (rings are independent of each other).
+  struct RingScratch {
+    std::vector<std::uint64_t> edge_order;   // sort_key of a sector's edge candidates
+    std::vector<std::uint64_t> plane_order;  // ... and of its plane candidates
+    std::vector<std::uint32_t> ring_planes;  // less-flat points of a ring, into ordered_
+    VoxelFilter voxel_filter;
+  };
+  void extract_rings(std::size_t first_ring, std::size_t end_ring, RingScratch& scratch, FeatureSet& out);
+  void extract_ring(std::size_t begin, std::size_t end, RingScratch& scratch, FeatureSet& out);
+  void cull_sector(std::size_t sp, std::size_t ep, RingScratch& scratch, FeatureSet& out);
   void suppress_neighbours(std::size_t index);
   bool edge_ok(std::size_t i) const;
   std::uint64_t sort_key(std::size_t i) const;
   bool plane_ok(std::size_t i) const;
 
   FeatureConfig config_;
+  parallel::HelperThread* helper_;
   VoxelFilter::GroupVoxels voxel_m_{};
-  VoxelFilter voxel_filter_;
-  // Scratch, reused from scan to scan; indexed like ordered_ (the points grouped by ring).
+  // Scratch, reused from scan to scan; indexed like ordered_ (the points grouped by ring), each
+  // ring's entries written only by the thread that extracts it.
   std::vector<preprocess::LabelledPoint> ordered_;
   std::vector<std::uint32_t> ring_begin_;
   std::vector<float> curvature_;
@@ -61,9 +73,8 @@ class FeatureExtractor {
   std::vector<std::uint8_t> picked_;
   std::vector<std::int8_t> kind_;  // A-LOAM cloudLabel: 2 sharp, 1 less sharp, -1 flat, 0 other
   std::vector<std::uint32_t> next_slot_;     // per ring, while grouping
-  std::vector<std::uint64_t> edge_order_;   // sort_key of a sector's edge candidates
-  std::vector<std::uint64_t> plane_order_;  // ... and of its plane candidates
-  std::vector<std::uint32_t> ring_planes_;  // less-flat points of a ring, into ordered_
+  RingScratch here_, helper_scratch_;
+  FeatureSet helper_part_;  // the helper's rings, appended to the caller's
 };
 
 }  // namespace saloam::features

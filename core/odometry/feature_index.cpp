@@ -16,14 +16,13 @@ void FeatureIndex::build(std::span<const features::FeaturePoint> points) {
   for (std::size_t r = 0; r < rings; ++r) ring_begin_[r + 1] += ring_begin_[r];
   all_.build(points_);
   if (by_ring_.size() < rings) by_ring_.resize(rings);
-  ring_built_.assign(rings, 0);
+  ring_built_ = std::make_unique<std::once_flag[]>(rings);
 }
 
 const preprocess::KdTree<features::FeaturePoint>& FeatureIndex::ring_tree(std::size_t ring) const {
-  if (ring_built_[ring] == 0) {
+  std::call_once(ring_built_[ring], [this, ring] {
     by_ring_[ring].build(std::span(points_).subspan(ring_begin_[ring], ring_begin_[ring + 1] - ring_begin_[ring]));
-    ring_built_[ring] = 1;
-  }
+  });
   return by_ring_[ring];
 }
 

@@ -4,8 +4,12 @@
 // nearest on a neighbouring ring. One k-nearest query over all points usually contains all
 // three (the nearest point of a category is the first of that category among the k nearest);
 // only when a category is missing is it searched in per-ring trees, built on first use.
+// Searches are const and may run on several threads at once (the lazy per-ring builds happen
+// once, under std::call_once).
 
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <span>
 #include <vector>
 
@@ -73,9 +77,10 @@ class FeatureIndex {
   std::vector<features::FeaturePoint> points_;
   std::vector<std::uint32_t> ring_begin_;  // points_ of ring r: [ring_begin_[r], ring_begin_[r + 1])
   preprocess::KdTree<features::FeaturePoint> all_;
-  // Per-ring trees for the rare searches the k nearest do not settle; built on first use.
+  // Per-ring trees for the rare searches the k nearest do not settle; built on first use, by
+  // whichever searching thread needs one first.
   mutable std::vector<preprocess::KdTree<features::FeaturePoint>> by_ring_;
-  mutable std::vector<std::uint8_t> ring_built_;
+  std::unique_ptr<std::once_flag[]> ring_built_;  // per ring; renewed by build()
 };
 
 }  // namespace saloam::odometry

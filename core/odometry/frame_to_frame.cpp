@@ -24,7 +24,8 @@ Eigen::Vector3d position(const features::FeaturePoint& p) { return {p.x_m, p.y_m
 
 }  // namespace
 
-FrameToFrame::FrameToFrame(OdometryConfig config) : config_(config), huber_(config.huber_m) {}
+FrameToFrame::FrameToFrame(OdometryConfig config, parallel::HelperThread* helper)
+    : config_(config), helper_(helper), huber_(config.huber_m) {}
 
 std::size_t FrameToFrame::group_of(const features::FeaturePoint& p, features::FeatureMode mode) {
   return mode == features::FeatureMode::kSemantic ? static_cast<std::size_t>(p.group)
@@ -135,8 +136,30 @@ void FrameToFrame::build_reference(const features::FeatureSet& deskewed) {
   split_build(deskewed.planes, plane_reference_);
 }
 
-void FrameToFrame::associate_and_solve(const features::FeatureSet& query, bool per_point_time, OdometryOutput& out) {
+void FrameToFrame::search(const features::FeatureSet& query, bool per_point_time, std::size_t begin,
+                          std::size_t end) {
   const SearchGates gates{config_.max_squared_distance_m2, config_.nearby_rings};
+  const SweepMotion estimate(motion());
+  const std::size_t edges = query.sharp_edges.size();
+  for (std::size_t k = begin; k < end; ++k) {
+    Match& m = matches_[k];
+    m.found = false;
+    const bool edge = k < edges;
+    const features::FeaturePoint& p = edge ? query.sharp_edges[k] : query.flat_planes[k - edges];
+    const FeatureIndex& reference = (edge ? edge_reference_ : plane_reference_)[group_of(p, query.mode)];
+    if (reference.size() == 0) continue;
+    const double s = per_point_time ? p.sweep_fraction : 1.0;
+    const Eigen::Vector3f at_start = estimate.to_start(position(p), s).cast<float>();
+    if (edge) {
+      m.found = reference.find_line(at_start, gates, m.a, m.b) && (m.a - m.b).squaredNorm() >= 1e-12;
+    } else {
+      m.found = reference.find_plane(at_start, gates, m.a, m.b, m.c) &&
+                (m.a - m.b).cross(m.a - m.c).squaredNorm() >= 1e-12;  // collinear: no plane
+    }
+  }
+}
+
+void FrameToFrame::associate_and_solve(const features::FeatureSet& query, bool per_point_time, OdometryOutput& out) {
   const Eigen::Isometry3d initial_guess = motion();
   const std::uint32_t rounds = has_velocity_ ? config_.rounds : std::max(config_.rounds, config_.rounds_without_velocity);
   for (std::uint32_t round = 0; round < rounds; ++round) {
@@ -144,35 +167,31 @@ void FrameToFrame::associate_and_solve(const features::FeatureSet& query, bool p
     ceres::Problem::Options problem_options;
     problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    // As in mapping: every residual has finite, checked inputs, and Ceres' per-block checks
+    // would cost more than the residuals themselves.
+    problem_options.disable_all_safety_checks = true;
     ceres::Problem problem(problem_options);
     motion_.add_to(problem);
 
-    const SweepMotion estimate(motion());
+    // The searches only read the reference and the estimate: in two halves, on two threads.
+    // The residuals are then added in query order, so the problem is the same either way.
+    const std::size_t edges = query.sharp_edges.size();
+    matches_.resize(edges + query.flat_planes.size());
+    parallel::for_halves(helper_, matches_.size(), [&](std::size_t begin, std::size_t end) {
+      search(query, per_point_time, begin, end);
+    });
     CorrespondenceCounts counts;
-    const auto query_of = [&](const features::FeaturePoint& p, double s) {
-      return estimate.to_start(position(p), s).cast<float>().eval();
-    };
-    for (const auto& p : query.sharp_edges) {
-      const std::size_t g = group_of(p, query.mode);
-      if (edge_reference_[g].size() == 0) continue;
+    for (std::size_t k = 0; k < matches_.size(); ++k) {
+      const Match& m = matches_[k];
+      if (!m.found) continue;
+      const bool edge = k < edges;
+      const features::FeaturePoint& p = edge ? query.sharp_edges[k] : query.flat_planes[k - edges];
       const double s = per_point_time ? p.sweep_fraction : 1.0;
-      Eigen::Vector3d a, b;
-      if (!edge_reference_[g].find_line(query_of(p, s), gates, a, b)) continue;
-      if ((a - b).squaredNorm() < 1e-12) continue;
-      problem.AddResidualBlock(residuals::EdgeResidual::Create(position(p), a, b, s), &huber_, motion_.q(), motion_.t());
-      ++counts.edges;
-      ++counts.per_group[g];
-    }
-    for (const auto& p : query.flat_planes) {
-      const std::size_t g = group_of(p, query.mode);
-      if (plane_reference_[g].size() == 0) continue;
-      const double s = per_point_time ? p.sweep_fraction : 1.0;
-      Eigen::Vector3d j, l, m;
-      if (!plane_reference_[g].find_plane(query_of(p, s), gates, j, l, m)) continue;
-      if ((j - l).cross(j - m).squaredNorm() < 1e-12) continue;  // collinear: no plane
-      problem.AddResidualBlock(residuals::PlaneResidual::Create(position(p), j, l, m, s), &huber_, motion_.q(), motion_.t());
-      ++counts.planes;
-      ++counts.per_group[g];
+      problem.AddResidualBlock(edge ? residuals::EdgeResidual::Create(position(p), m.a, m.b, s)
+                                    : residuals::PlaneResidual::Create(position(p), m.a, m.b, m.c, s),
+                               &huber_, motion_.q(), motion_.t());
+      ++(edge ? counts.edges : counts.planes);
+      ++counts.per_group[group_of(p, query.mode)];
     }
     out.correspondences = counts;
     out.timings.association_ms += elapsed_ms(association_start);

@@ -10,6 +10,7 @@
 #include <ceres/problem.h>
 
 #include "core/odometry/degeneracy.hpp"
+#include "core/parallel/helper_thread.hpp"
 #include "core/odometry/feature_index.hpp"
 #include "core/odometry/odometry_output.hpp"
 #include "core/residuals/pose_parameters.hpp"
@@ -50,7 +51,9 @@ struct OdometryConfig {
 
 class FrameToFrame {
  public:
-  explicit FrameToFrame(OdometryConfig config = {});
+  /// With a `helper` (which must outlive this), the correspondences are searched in two halves,
+  /// one on the helper: the same correspondences, in the same order, as on one thread.
+  explicit FrameToFrame(OdometryConfig config = {}, parallel::HelperThread* helper = nullptr);
   const OdometryConfig& config() const { return config_; }
 
   /// Registers `current` (points in the LiDAR frame at their firing times) against the previous
@@ -82,10 +85,14 @@ class FrameToFrame {
   /// `query`'s sharp edges and flat points against the reference; with `per_point_time` their
   /// sweep fractions go into the residuals (A-LOAM), else they are rigid in the sweep-end frame.
   void associate_and_solve(const features::FeatureSet& query, bool per_point_time, OdometryOutput& out);
+  /// The reference points of query point k (sharp edges first, then flat points) under the
+  /// current estimate, into matches_[k].
+  void search(const features::FeatureSet& query, bool per_point_time, std::size_t begin, std::size_t end);
   void build_reference(const features::FeatureSet& deskewed);
   Eigen::Isometry3d motion() const;
 
   OdometryConfig config_;
+  parallel::HelperThread* helper_;
   ceres::HuberLoss huber_;
   // The estimate of the current sweep's end in the previous sweep's end frame (A-LOAM para_q,
   // para_t), in Ceres' parameter blocks.
@@ -102,6 +109,11 @@ class FrameToFrame {
   std::array<FeatureIndex, kGroups> plane_reference_;
   std::array<std::vector<features::FeaturePoint>, kGroups> split_;  // scratch
   features::FeatureSet predicted_;  // scratch: the query deskewed with the prediction
+  struct Match {
+    bool found = false;
+    Eigen::Vector3d a, b, c;  // a line (a, b) for an edge, a plane (a, b, c) for a flat point
+  };
+  std::vector<Match> matches_;  // scratch, per query point of a round
 };
 
 }  // namespace saloam::odometry

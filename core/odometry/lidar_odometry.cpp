@@ -24,7 +24,11 @@ std::uint32_t to_pose_status(std::uint32_t odometry_status) {
 }
 
 LidarOdometry::LidarOdometry(LidarOdometryConfig config)
-    : config_(config), filter_(config.filter), extractor_(config.features), frame_to_frame_(config.odometry) {}
+    : config_(config),
+      helper_(config.threads >= 2 ? std::make_unique<parallel::HelperThread>("saloam-odom2") : nullptr),
+      filter_(config.filter),
+      extractor_(config.features, helper_.get()),
+      frame_to_frame_(config.odometry, helper_.get()) {}
 
 void LidarOdometry::process(const Scan& scan, std::span<const std::uint32_t> labels, preprocess::LabelKind kind,
                             OdometryOutput& out) {

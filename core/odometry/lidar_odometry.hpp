@@ -3,11 +3,13 @@
 // odometry thread. Reads like the method: filter, extract, deskew + register, hand over.
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "core/features/feature_extractor.hpp"
 #include "core/odometry/frame_to_frame.hpp"
+#include "core/parallel/helper_thread.hpp"
 #include "core/preprocess/filter.hpp"
 #include "core/scan/scan.hpp"
 
@@ -17,6 +19,9 @@ struct LidarOdometryConfig {
   preprocess::FilterConfig filter;
   features::FeatureConfig features;  ///< features.mode chooses semantic or geometric grouping
   OdometryConfig odometry;
+  /// 2: a helper thread takes half of the feature extraction and of the correspondence
+  /// searches, which cuts the pose's latency (same features, same poses); 1: all on the caller.
+  std::uint32_t threads = 2;
 };
 
 /// Converts a result to the publishers' status bits and degenerate axes.
@@ -49,6 +54,7 @@ class LidarOdometry {
 
  private:
   LidarOdometryConfig config_;
+  std::unique_ptr<parallel::HelperThread> helper_;  // threads >= 2; before the stages that use it
   preprocess::Filter filter_;
   features::FeatureExtractor extractor_;
   FrameToFrame frame_to_frame_;

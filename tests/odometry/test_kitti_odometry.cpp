@@ -1,5 +1,6 @@
 // Odometry on the six real KITTI seq-00 scans (deskew off: they are motion-compensated):
-// per-frame motion against the stereo ORB-SLAM2 and S-PTAM trajectories, and determinism.
+// per-frame motion against the stereo ORB-SLAM2 and S-PTAM trajectories, and determinism (with
+// and without the helper thread).
 
 #include <gtest/gtest.h>
 
@@ -33,8 +34,9 @@ struct RunResult {
   std::vector<preprocess::FilterCounters> filter;
 };
 
-RunResult run(features::FeatureMode mode, int frames, preprocess::LabelKind kind) {
+RunResult run(features::FeatureMode mode, int frames, preprocess::LabelKind kind, std::uint32_t threads = 2) {
   LidarOdometryConfig config;
+  config.threads = threads;
   config.features.mode = mode;
   config.odometry.deskew = false;  // KITTI .bin scans are motion-compensated
   LidarOdometry odometry(config);
@@ -138,7 +140,9 @@ TEST(KittiOdometry, SemanticModeWithLabelsWithoutMotion) {
   EXPECT_GT(result.filter[0].movable_undecided, 1000U);
 }
 
-TEST(KittiOdometry, TwoRunsGiveTheSamePosesBitForBit) {
+// Determinism, and the helper thread (half the rings' features, half the searches) changes
+// nothing: the second run is on one thread.
+TEST(KittiOdometry, TwoRunsGiveTheSamePosesBitForBitOnOneThreadOrTwo) {
   SALOAM_REQUIRE_KITTI(kKittiFrames, false);
   SALOAM_REQUIRE_KITTI(test::kKittiLabelledFrames, true);
   for (const auto mode : {features::FeatureMode::kGeometric, features::FeatureMode::kSemantic}) {
@@ -146,7 +150,7 @@ TEST(KittiOdometry, TwoRunsGiveTheSamePosesBitForBit) {
     const auto kind = mode == features::FeatureMode::kSemantic ? preprocess::LabelKind::kWithMotion
                                                                : preprocess::LabelKind::kNone;
     const RunResult first = run(mode, frames, kind);
-    const RunResult second = run(mode, frames, kind);
+    const RunResult second = run(mode, frames, kind, 1);
     ASSERT_EQ(first.poses.size(), second.poses.size());
     for (std::size_t i = 0; i < first.poses.size(); ++i) {
       EXPECT_EQ(std::memcmp(first.poses[i].matrix().data(), second.poses[i].matrix().data(), sizeof(double) * 16), 0)
