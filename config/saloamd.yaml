@@ -8,6 +8,10 @@ process:
   # or an unlimited RLIMIT_MEMLOCK (the unit's LimitMEMLOCK=infinity), else a warning. Default:
   # true.
   lock_memory: true
+  # Run the receiver, decoder and mapping threads as SCHED_BATCH: their wake-ups then never
+  # preempt the labeller and odometry, which the pose waits for (a cut in latency; same poses).
+  # Default: true.
+  batch_background_threads: true
 
 # The LiDAR.
 sensor:

@@ -46,7 +46,7 @@ Eigen::Matrix<double, 6, 6> to_lidar_frame(const Eigen::Matrix<double, 6, 6>& in
 
 FrameToMap::FrameToMap(MappingConfig config)
     : config_(config),
-      helper_(config.threads >= 2 ? std::make_unique<parallel::HelperThread>("saloam-mapping2") : nullptr),
+      helper_(config.threads >= 2 ? std::make_unique<parallel::HelperThread>("saloam-mapping2", true) : nullptr),
       map_(config.map),
       filter_(config.dynamic),
       huber_(config.huber_m) {}

@@ -8,6 +8,8 @@
 #include <string>
 #include <utility>
 
+#include "core/parallel/background.hpp"
+
 namespace saloam::pipeline {
 namespace {
 
@@ -65,6 +67,7 @@ Pipeline::Pipeline(PipelineConfig config, std::unique_ptr<semantic::LabelSource>
       mapping_reports_(2 * config.result_capacity, ring::FullPolicy::kDropOldest) {
   mapping_thread_ = std::thread([this] {
     name_this_thread("saloam-mapping");
+    parallel::enter_background();  // the pose waits for odometry only
     mapping_loop();
   });
   odometry_thread_ = std::thread([this] {

@@ -10,6 +10,6 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 file(GLOB _app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 saloam_add_library(saloam_app
   SOURCES ${_app_sources} ${CMAKE_CURRENT_BINARY_DIR}/builtin_calibration.cpp
-  DEPS saloam_settings saloam_logging saloam_status saloam_supervisor saloam_source saloam_velodyne saloam_can
+  DEPS saloam_parallel saloam_settings saloam_logging saloam_status saloam_supervisor saloam_source saloam_velodyne saloam_can
        saloam_udp_pose saloam_ring saloam_scan saloam_pose saloam_pipeline saloam_map saloam_labeller saloam_semantic
        spdlog::spdlog fmt::fmt Threads::Threads)

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "core/parallel/background.hpp"
 #include "daemon/app/builtin_calibration.hpp"
 #include "daemon/app/clock.hpp"
 #include "daemon/app/map_export.hpp"
@@ -260,6 +261,13 @@ void Daemon::report_status(std::int64_t now_ns, bool periodic, bool changed) {
 
 void Daemon::warn_on_counters() {
   const std::int64_t now = realtime_ns();
+  const parallel::BackgroundCounts background = parallel::background_counts();
+  if (background.refused != background_refused_seen_) {
+    spdlog::warn("SCHED_BATCH refused to {} background threads ({}): they compete with the labeller and odometry "
+                 "for the cores (allow sched_setscheduler, or set process.batch_background_threads false)",
+                 background.refused, std::strerror(background.last_errno));
+    background_refused_seen_ = background.refused;
+  }
   if (can_) {
     const can::CanCounters c = can_->counters();
     const std::uint64_t dropped = can_dropped(c);
@@ -408,6 +416,11 @@ void Daemon::shutdown(const std::string& reason) {
   report_status(monotonic_ns(), false, true);
   if (config_.map.save_on_shutdown) save_map("shutdown");
   spdlog::info("thread CPU over {:.1f} s: {}", run_s, describe_thread_cpu(cpu, run_s));
+  if (parallel::background_scheduling()) {
+    const parallel::BackgroundCounts background = parallel::background_counts();
+    spdlog::info("background threads (receiver, decoder, mapping): {} ran as SCHED_BATCH, {} refused", background.batch,
+                 background.refused);
+  }
   log_run_latency();
   spdlog::info("stopped in {:.0f} ms: {} packets, {} scans, {} poses published (and {} held while the sensor was "
                "lost); {} scans filled a reused buffer",

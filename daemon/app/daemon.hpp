@@ -112,6 +112,7 @@ class Daemon {
   std::uint64_t reports_ = 0;
   std::string stalled_;  // names of the stalled stages at the last tick ("" = healthy)
   std::uint64_t can_dropped_seen_ = 0;
+  std::uint32_t background_refused_seen_ = 0;
   std::uint64_t udp_dropped_seen_ = 0;
   std::uint64_t receiver_rejected_seen_ = 0;
   std::vector<ThreadCpu> thread_cpu_;  // at the last periodic report (threads may be gone at exit)

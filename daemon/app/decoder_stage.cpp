@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "core/parallel/background.hpp"
 #include "daemon/app/clock.hpp"
 #include "daemon/app/thread_cpu.hpp"
 
@@ -62,6 +63,7 @@ void DecoderStage::emit(Scan&& scan) {
 
 void DecoderStage::run(std::stop_token stop) {
   name_this_thread("saloam-decode");
+  parallel::enter_background();
   stop_ = stop;
   velodyne::RawPacket packet;
   auto decoded = std::make_unique<velodyne::DecodedPacket>();  // 30 kB: not on the stack

@@ -2,6 +2,7 @@
 
 #include <exception>
 
+#include "core/parallel/background.hpp"
 #include "daemon/app/clock.hpp"
 #include "daemon/app/thread_cpu.hpp"
 
@@ -40,6 +41,7 @@ bool Receiver::push_lossless(std::stop_token stop, const velodyne::RawPacket& pa
 
 void Receiver::run(std::stop_token stop) {
   name_this_thread("saloam-recv");
+  parallel::enter_background();
   velodyne::RawPacket packet;
   std::uint64_t delivered = 0;
   try {

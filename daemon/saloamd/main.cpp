@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/parallel/background.hpp"
 #include "daemon/app/builtin_calibration.hpp"
 #include "daemon/app/daemon.hpp"
 #include "daemon/app/memory_lock.hpp"
@@ -140,6 +141,7 @@ int main(int argc, char** argv) {
         spdlog::warn("{}", lock.message);
       }
     }
+    parallel::set_background_scheduling(config.process.batch_background_threads);
     app::Daemon daemon(config);
     status = daemon.run();
   } catch (const std::exception& e) {

@@ -160,6 +160,9 @@ void bind(ConfigVisitor& v, DaemonConfig& c) {
     s.value("lock_memory", c.process.lock_memory,
             "Lock memory (mlockall) so that no hot thread takes a page fault; done only with CAP_IPC_LOCK or an "
             "unlimited RLIMIT_MEMLOCK (the unit's LimitMEMLOCK=infinity), else a warning");
+    s.value("batch_background_threads", c.process.batch_background_threads,
+            "Run the receiver, decoder and mapping threads as SCHED_BATCH: their wake-ups then never preempt the "
+            "labeller and odometry, which the pose waits for (a cut in latency; same poses)");
   });
   v.section("sensor", "The LiDAR.", [&](ConfigVisitor& s) { bind_sensor(s, c.sensor); });
   v.section("input", "Packet input and the queue to the decoder.", [&](ConfigVisitor& s) { bind_input(s, c.input); });

@@ -108,6 +108,8 @@ struct DebugConfig {
 /// The process itself.
 struct ProcessConfig {
   bool lock_memory = true;  ///< mlockall where it cannot fail later (daemon/app/memory_lock.hpp)
+  /// Receiver, decoder and mapping threads as SCHED_BATCH (core/parallel/background.hpp).
+  bool batch_background_threads = true;
 };
 
 struct DaemonConfig {
