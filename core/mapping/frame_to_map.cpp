@@ -78,11 +78,13 @@ void FrameToMap::process(const MappingInput& input, MappingOutput& out) {
     out.degeneracy.axes = kAllAxes;
   } else {
     const bool semantic = features.mode == features::FeatureMode::kSemantic;
-    // Steps 2-5 here; what the scan saw (filter 2's range image, which they do not read) on the
-    // helper meanwhile, when there is one.
+    // Steps 2-3 here; what the scan saw (filter 2's range image, which they do not read) on the
+    // helper meanwhile, when there is one. Then steps 4-5, their searches on both threads.
+    bool first = false;
     parallel::fork_join(
-        helper_.get(), [&] { register_scan(input, semantic, T_world_lidar, out); },
+        helper_.get(), [&] { first = prepare(features, semantic, T_world_lidar, out); },
         [&] { build_visibility(input, out.timings.visibility_ms); });
+    register_scan(input, semantic, first, T_world_lidar, out);
     // 6. Dynamic filter 2: score the map against what this scan saw, decide the pending
     //    clusters, gate the scan's movable features.
     auto stage = Clock::now();
@@ -117,11 +119,10 @@ void FrameToMap::process(const MappingInput& input, MappingOutput& out) {
   out.timings.total_ms = elapsed_ms(start);
 }
 
-// Steps 2-5 of the method (docs/mapping.md): the local map, match and solve, the new correction.
-void FrameToMap::register_scan(const MappingInput& input, bool semantic, Eigen::Isometry3d& T_world_lidar,
-                               MappingOutput& out) {
-  const odometry::OdometryOutput& odometry = input.odometry;
-  const features::FeatureSet& features = odometry.features;
+// Steps 2-3 of the method (docs/mapping.md): the scan's features down-sampled and the local map
+// around the predicted pose. True when the map was empty (the first scan).
+bool FrameToMap::prepare(const features::FeatureSet& features, bool semantic, const Eigen::Isometry3d& T_world_lidar,
+                         MappingOutput& out) {
   // 3. (first, so that the local map can be cut to where they are) Down-sample the scan's
   //    features.
   auto stage = Clock::now();
@@ -134,6 +135,13 @@ void FrameToMap::register_scan(const MappingInput& input, bool semantic, Eigen::
   map_.local_slots(T_world_lidar.translation(), slots_);
   build_local_map(T_world_lidar, semantic);
   out.timings.prepare_ms = elapsed_ms(stage);
+  return first;
+}
+
+// Steps 4-5: match and solve, the new correction.
+void FrameToMap::register_scan(const MappingInput& input, bool semantic, bool first, Eigen::Isometry3d& T_world_lidar,
+                               MappingOutput& out) {
+  const odometry::OdometryOutput& odometry = input.odometry;
   // 4. Match and solve.
   edge_supported_.assign(edges_.size(), 0);
   plane_supported_.assign(planes_.size(), 0);
@@ -203,18 +211,17 @@ void FrameToMap::downsample(const features::FeatureSet& features, bool semantic)
   voxel_filter_.run(features.planes, all.first(features.planes.size()), plane_voxel, semantic, planes_);
 }
 
-FrameToMap::Correspondence& FrameToMap::match(std::vector<Correspondence>& matches, std::size_t i,
-                                              const Eigen::Vector3f& query, bool edge, semantic::LabelGroup group,
-                                              const Eigen::Vector3d& sensor) {
+void FrameToMap::match(std::vector<Correspondence>& matches, std::size_t i, const Eigen::Vector3f& query, bool edge,
+                       semantic::LabelGroup group, const Eigen::Vector3d& sensor) {
   Correspondence& c = matches[i];
-  if (c.searched && (query - c.query).squaredNorm() < config_.research_distance_m * config_.research_distance_m) return c;
+  if (c.searched && (query - c.query).squaredNorm() < config_.research_distance_m * config_.research_distance_m) return;
   c = Correspondence{};
   c.searched = true;
   c.query = query;
   c.edge = edge;
   FitPoints neighbours;
   const auto kind = edge ? map::FeatureKind::kEdge : map::FeatureKind::kPlane;
-  if (!local_.nearest5(kind, group, query, config_.max_fifth_squared_m2, neighbours)) return c;
+  if (!local_.nearest5(kind, group, query, config_.max_fifth_squared_m2, neighbours)) return;
   if (edge) {
     if (const auto line = fit_line(neighbours, config_.fit)) {
       c.found = true;
@@ -224,7 +231,6 @@ FrameToMap::Correspondence& FrameToMap::match(std::vector<Correspondence>& match
     c.found = true;
     c.plane = *plane;
   }
-  return c;
 }
 
 std::uint32_t FrameToMap::associate(const Eigen::Isometry3d& T_world_lidar, bool semantic, ceres::Problem& problem,
@@ -233,14 +239,26 @@ std::uint32_t FrameToMap::associate(const Eigen::Isometry3d& T_world_lidar, bool
   const auto group_index = [semantic](const features::FeaturePoint& p) {
     return static_cast<std::size_t>(semantic ? p.group : semantic::LabelGroup::kInvalid);
   };
+  // The searches read only the local map and write their own match: in two halves, on two
+  // threads (edges first, then planes). The residuals are then added in that order, so the
+  // problem is the same either way.
+  const std::size_t edges = edges_.size();
+  parallel::for_halves(helper_.get(), edges + planes_.size(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      const bool edge = k < edges;
+      const std::size_t i = edge ? k : k - edges;
+      const features::FeaturePoint& p = edge ? edges_[i] : planes_[i];
+      match(edge ? edge_matches_ : plane_matches_, i, (T_world_lidar * position(p)).cast<float>(), edge, p.group, sensor);
+    }
+  });
   for (const bool edge : {true, false}) {
     const std::vector<features::FeaturePoint>& points = edge ? edges_ : planes_;
-    std::vector<Correspondence>& matches = edge ? edge_matches_ : plane_matches_;
+    const std::vector<Correspondence>& matches = edge ? edge_matches_ : plane_matches_;
     for (std::size_t i = 0; i < points.size(); ++i) {
+      const Correspondence& c = matches[i];
+      if (!c.found) continue;
       const features::FeaturePoint& p = points[i];
       const Eigen::Vector3d p_lidar = position(p);
-      const Correspondence& c = match(matches, i, (T_world_lidar * p_lidar).cast<float>(), edge, p.group, sensor);
-      if (!c.found) continue;
       problem.AddResidualBlock(edge ? residuals::EdgeResidual::Create(p_lidar, c.line.a, c.line.b)
                                     : residuals::PlaneResidual::Create(p_lidar, c.plane.n, c.plane.d),
                                &huber_, pose_.q(), pose_.t());

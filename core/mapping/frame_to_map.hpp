@@ -80,11 +80,15 @@ class FrameToMap {
   void solve(Eigen::Isometry3d& T_world_lidar, bool semantic, MappingOutput& out);
   std::uint32_t associate(const Eigen::Isometry3d& T_world_lidar, bool semantic, ceres::Problem& problem,
                           odometry::CorrespondenceCounts& counts);
-  /// The correspondence of a feature at `query`: searched, or kept from the previous round.
-  Correspondence& match(std::vector<Correspondence>& matches, std::size_t i, const Eigen::Vector3f& query, bool edge,
-                        semantic::LabelGroup group, const Eigen::Vector3d& sensor);
+  /// matches[i], the correspondence of a feature at `query`: searched, or kept from the previous
+  /// round. Touches nothing else (the searches run on two threads).
+  void match(std::vector<Correspondence>& matches, std::size_t i, const Eigen::Vector3f& query, bool edge,
+             semantic::LabelGroup group, const Eigen::Vector3d& sensor);
   void mark_support(const Eigen::Isometry3d& T_world_lidar);
-  void register_scan(const MappingInput& input, bool semantic, Eigen::Isometry3d& T_world_lidar, MappingOutput& out);
+  bool prepare(const features::FeatureSet& features, bool semantic, const Eigen::Isometry3d& T_world_lidar,
+               MappingOutput& out);
+  void register_scan(const MappingInput& input, bool semantic, bool first, Eigen::Isometry3d& T_world_lidar,
+                     MappingOutput& out);
   void build_visibility(const MappingInput& input, double& ms);
   void build_candidates(const MappingInput& input, const Eigen::Isometry3d& T_world_lidar, bool semantic);
   Eigen::Isometry3d pose() const;
