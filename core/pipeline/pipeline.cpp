@@ -63,6 +63,7 @@ Pipeline::Pipeline(PipelineConfig config, std::unique_ptr<semantic::LabelSource>
       composer_(config.pose),
       input_(config.input_capacity, policy_for(config.mode)),
       to_mapping_(config.mapping_capacity, policy_for(config.mode)),
+      pending_results_(2 * config.mapping_capacity, policy_for(config.mode)),  // a power of two, > mapping_capacity
       results_(config.result_capacity, policy_for(config.mode)),
       mapping_reports_(2 * config.result_capacity, ring::FullPolicy::kDropOldest) {
   mapping_thread_ = std::thread([this] {
@@ -185,16 +186,20 @@ void Pipeline::odometry_loop() {
   bool mapping_dropped = false;  // the last hand-over dropped a scan: flags the next pose
   for (std::uint64_t index = 0; input_.pop_wait(input); ++index) {
     odometry_step(input, index, to_mapping, result);
-    if (lockstep) {
-      // Replays: the whole scan first, so that mapping can take it the moment it has finished
-      // scan index - 1, whose correction this pose waits for anyway.
+    describe(index, to_mapping, result);
+    if (lockstep && config_.mapping_enabled) {
+      // Replays: the pose uses exactly the correction of scan index - 1, so mapping composes it
+      // when it has finished that scan, and odometry goes on with the next scans meanwhile.
       odometry_.finish(to_mapping.odometry);
-      compose(index, to_mapping, mapping_dropped, result);
-      if (config_.mapping_enabled) to_mapping_.push_wait(to_mapping);
+      pending_results_.push_wait(result);
+      to_mapping_.push_wait(to_mapping);
+    } else if (lockstep) {
+      odometry_.finish(to_mapping.odometry);
+      compose(to_mapping, false, result);
       results_.push_wait(result);
     } else {
       // Real time: the pose goes out first; the next scan's reference and mapping's input after.
-      compose(index, to_mapping, mapping_dropped, result);
+      compose(to_mapping, mapping_dropped, result);
       results_.try_push(result);
       odometry_.finish(to_mapping.odometry);
       if (config_.mapping_enabled) mapping_dropped = hand_over_dropping(to_mapping);
@@ -202,13 +207,13 @@ void Pipeline::odometry_loop() {
     odometry_cpu_s_.store(thread_cpu_s(), std::memory_order_relaxed);
     odometry_done_.fetch_add(1, std::memory_order_relaxed);
   }
+  pending_results_.close();
   to_mapping_.close();
-  results_.close();
+  if (!(lockstep && config_.mapping_enabled)) results_.close();  // else mapping's, once it has drained
 }
 
-// Odometry's report and the published pose: the newest correction composed with odometry.
-void Pipeline::compose(std::uint64_t index, const mapping::MappingInput& scan, bool mapping_dropped,
-                       ScanResult& result) {
+// Odometry's report on the scan (the odometry thread: it reads the odometry's features).
+void Pipeline::describe(std::uint64_t index, const mapping::MappingInput& scan, ScanResult& result) {
   const odometry::OdometryOutput& odometry = scan.odometry;
   const bool held = (odometry.status & odometry::kOdometryHeld) != 0;
   const features::FeatureSet& features = odometry_.raw_features();  // finish() may not have run
@@ -219,20 +224,15 @@ void Pipeline::compose(std::uint64_t index, const mapping::MappingInput& scan, b
   result.filter = odometry.filter;
   result.edges = held ? 0U : static_cast<std::uint32_t>(features.edges.size());
   result.planes = held ? 0U : static_cast<std::uint32_t>(features.planes.size());
-  if (config_.mapping_enabled) {
-    if (config_.mode == PipelineMode::kLockstep) {
-      // Mapping has finished every scan before this one: the correction is exactly scan
-      // index - 1's (this scan is not handed over yet).
-      for (std::uint64_t done = mapped_.load(std::memory_order_acquire); done < index;
-           done = mapped_.load(std::memory_order_acquire)) {
-        mapped_.wait(done, std::memory_order_acquire);
-      }
-    }
-    correction_.read(correction_seen_);
-  }
+}
+
+// The published pose: the newest correction composed with odometry (in lockstep, on the mapping
+// thread before it maps the scan: the correction is then exactly scan index - 1's).
+void Pipeline::compose(const mapping::MappingInput& scan, bool mapping_dropped, ScanResult& result) {
+  if (config_.mapping_enabled) correction_.read(correction_seen_);
   result.correction_valid = correction_seen_.valid;
   result.correction_index = correction_seen_.index;
-  result.pose = composer_.compose(index, scan.scan.host_last_packet_ns, odometry, correction_seen_,
+  result.pose = composer_.compose(result.index, scan.scan.host_last_packet_ns, scan.odometry, correction_seen_,
                                   config_.mapping_enabled, mapping_dropped);
 }
 
@@ -258,8 +258,10 @@ std::optional<std::vector<map::ExportedPoint>> Pipeline::take_map_snapshot() {
 }
 
 void Pipeline::mapping_loop() {
+  const bool lockstep = config_.mode == PipelineMode::kLockstep && config_.mapping_enabled;
   mapping::MappingInput input;
   mapping::MappingOutput out;
+  ScanResult result;
   for (;;) {
     const auto waited = to_mapping_.pop_wait_unless(input, snapshot_requested_);
     // The copy is taken here, between two scans, so that it is one consistent map; the copy
@@ -271,6 +273,10 @@ void Pipeline::mapping_loop() {
     }
     if (waited == Channel<mapping::MappingInput>::Waited::kClosed) break;
     if (waited == Channel<mapping::MappingInput>::Waited::kInterrupted) continue;
+    if (lockstep && pending_results_.pop_wait(result)) {  // pushed before `input`: there
+      compose(input, false, result);
+      results_.push_wait(result);
+    }
     mapping_step(input, out);
     mapping_cpu_s_.store(thread_cpu_s(), std::memory_order_relaxed);
     mapped_.fetch_add(1, std::memory_order_acq_rel);
@@ -278,6 +284,7 @@ void Pipeline::mapping_loop() {
     mapping_reports_.try_push(out);
   }
   mapping_reports_.close();
+  if (lockstep) results_.close();  // the last result is pushed
 }
 
 }  // namespace saloam::pipeline

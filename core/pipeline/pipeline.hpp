@@ -146,7 +146,8 @@ class Pipeline {
   // The two halves of the method on one scan.
   void odometry_step(ScanInput& input, std::uint64_t index, mapping::MappingInput& to_mapping, ScanResult& result);
   void label(ScanInput& input, ScanResult& result);
-  void compose(std::uint64_t index, const mapping::MappingInput& scan, bool mapping_dropped, ScanResult& result);
+  void describe(std::uint64_t index, const mapping::MappingInput& scan, ScanResult& result);
+  void compose(const mapping::MappingInput& scan, bool mapping_dropped, ScanResult& result);
   bool hand_over_dropping(mapping::MappingInput& scan);
   void mapping_step(const mapping::MappingInput& input, mapping::MappingOutput& out);
 
@@ -156,15 +157,16 @@ class Pipeline {
   odometry::LidarOdometry odometry_;
   mapping::FrameToMap mapping_;
   PoseComposer composer_;
-  Correction correction_seen_;              // odometry thread: the newest correction it read
+  Correction correction_seen_;              // the thread that composes: the newest correction it read
   std::uint64_t mapping_drops_seen_ = 0;    // odometry thread: mapping queue drops so far
 
   Channel<ScanInput> input_;
   Channel<mapping::MappingInput> to_mapping_;
+  Channel<ScanResult> pending_results_;  // lockstep: odometry's reports, for mapping to compose
   Channel<ScanResult> results_;
   Channel<mapping::MappingOutput> mapping_reports_;
   LatestValue<Correction> correction_;
-  std::atomic<std::uint64_t> mapped_{0};  // scans mapping has finished (lockstep waits on it)
+  std::atomic<std::uint64_t> mapped_{0};  // scans mapping has finished
   std::atomic<std::uint64_t> pushed_{0};
   std::atomic<std::uint64_t> input_dropped_{0};
   std::atomic<std::uint64_t> odometry_done_{0};
