@@ -94,7 +94,9 @@ bool is_ground(std::uint16_t id) {
   }
 }
 
-LabelGroup label_group(std::uint16_t id) {
+namespace {
+
+LabelGroup group_of_class(std::uint16_t id) {
   if (is_moving(id) || !is_known(id)) return LabelGroup::kInvalid;
   if (is_ground(id)) return LabelGroup::kGround;
   switch (id) {
@@ -106,6 +108,19 @@ LabelGroup label_group(std::uint16_t id) {
     case kUnlabeled: case kOutlier: return LabelGroup::kInvalid;
     default: return is_movable(id) ? LabelGroup::kVehicle : LabelGroup::kInvalid;
   }
+}
+
+}  // namespace
+
+// Called per point (filter 2's visibility image): a table over SemanticKITTI's ids, not the
+// search through the class list.
+LabelGroup label_group(std::uint16_t id) {
+  static const std::array<LabelGroup, 260> kGroups = [] {
+    std::array<LabelGroup, 260> groups{};
+    for (std::size_t i = 0; i < groups.size(); ++i) groups[i] = group_of_class(static_cast<std::uint16_t>(i));
+    return groups;
+  }();
+  return id < kGroups.size() ? kGroups[id] : LabelGroup::kInvalid;
 }
 
 std::string_view to_string(LabelGroup group) {
