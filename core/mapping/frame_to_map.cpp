@@ -7,8 +7,6 @@
 #include <ceres/solver.h>
 
 #include "core/odometry/se3.hpp"
-#include "core/residuals/edge_residual.hpp"
-#include "core/residuals/plane_residual.hpp"
 #include "core/residuals/solver_options.hpp"
 
 namespace saloam::mapping {
@@ -259,8 +257,8 @@ std::uint32_t FrameToMap::associate(const Eigen::Isometry3d& T_world_lidar, bool
       if (!c.found) continue;
       const features::FeaturePoint& p = points[i];
       const Eigen::Vector3d p_lidar = position(p);
-      problem.AddResidualBlock(edge ? residuals::EdgeResidual::Create(p_lidar, c.line.a, c.line.b)
-                                    : residuals::PlaneResidual::Create(p_lidar, c.plane.n, c.plane.d),
+      problem.AddResidualBlock(edge ? residuals_.edge(p_lidar, c.line.a, c.line.b)
+                                    : residuals_.plane(p_lidar, c.plane.n, c.plane.d),
                                &huber_, pose_.q(), pose_.t());
       ++(edge ? counts.edges : counts.planes);
       ++counts.per_group[group_index(p)];
@@ -281,6 +279,8 @@ void FrameToMap::solve(Eigen::Isometry3d& T_world_lidar, bool semantic, MappingO
     // Every residual comes from associate() with finite, checked inputs: Ceres' per-block
     // bookkeeping checks cost more than the residuals themselves.
     problem_options.disable_all_safety_checks = true;
+    problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // the pool's
+    residuals_.clear();  // the last round's problem is gone
     ceres::Problem problem(problem_options);
     pose_.add_to(problem);
     odometry::CorrespondenceCounts counts;

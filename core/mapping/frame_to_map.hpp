@@ -19,6 +19,7 @@
 #include "core/mapping/visibility_image.hpp"
 #include "core/odometry/degeneracy.hpp"
 #include "core/parallel/helper_thread.hpp"
+#include "core/residuals/cost_function_pool.hpp"
 #include "core/residuals/pose_parameters.hpp"
 
 namespace saloam::mapping {
@@ -101,6 +102,7 @@ class FrameToMap {
   Eigen::Isometry3d T_world_odom_ = Eigen::Isometry3d::Identity();
   ceres::HuberLoss huber_;
   residuals::PoseParameters pose_;  // T_world_lidar in Ceres' parameter blocks
+  residuals::CostFunctionPool residuals_;  // the residuals of a round's problem
 
   // Scratch, reused from scan to scan.
   std::vector<std::uint32_t> slots_;

@@ -7,8 +7,6 @@
 
 #include "core/odometry/deskew.hpp"
 #include "core/odometry/se3.hpp"
-#include "core/residuals/edge_residual.hpp"
-#include "core/residuals/plane_residual.hpp"
 #include "core/residuals/solver_options.hpp"
 
 namespace saloam::odometry {
@@ -170,6 +168,8 @@ void FrameToFrame::associate_and_solve(const features::FeatureSet& query, bool p
     // As in mapping: every residual has finite, checked inputs, and Ceres' per-block checks
     // would cost more than the residuals themselves.
     problem_options.disable_all_safety_checks = true;
+    problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // the pool's
+    residuals_.clear();  // the last round's problem is gone
     ceres::Problem problem(problem_options);
     motion_.add_to(problem);
 
@@ -187,8 +187,8 @@ void FrameToFrame::associate_and_solve(const features::FeatureSet& query, bool p
       const bool edge = k < edges;
       const features::FeaturePoint& p = edge ? query.sharp_edges[k] : query.flat_planes[k - edges];
       const double s = per_point_time ? p.sweep_fraction : 1.0;
-      problem.AddResidualBlock(edge ? residuals::EdgeResidual::Create(position(p), m.a, m.b, s)
-                                    : residuals::PlaneResidual::Create(position(p), m.a, m.b, m.c, s),
+      problem.AddResidualBlock(edge ? residuals_.edge(position(p), m.a, m.b, s)
+                                    : residuals_.plane(position(p), m.a, m.b, m.c, s),
                                &huber_, motion_.q(), motion_.t());
       ++(edge ? counts.edges : counts.planes);
       ++counts.per_group[group_of(p, query.mode)];

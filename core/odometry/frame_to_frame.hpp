@@ -13,6 +13,7 @@
 #include "core/parallel/helper_thread.hpp"
 #include "core/odometry/feature_index.hpp"
 #include "core/odometry/odometry_output.hpp"
+#include "core/residuals/cost_function_pool.hpp"
 #include "core/residuals/pose_parameters.hpp"
 
 namespace saloam::odometry {
@@ -114,6 +115,7 @@ class FrameToFrame {
     Eigen::Vector3d a, b, c;  // a line (a, b) for an edge, a plane (a, b, c) for a flat point
   };
   std::vector<Match> matches_;  // scratch, per query point of a round
+  residuals::CostFunctionPool residuals_;  // the residuals of a round's problem
 };
 
 }  // namespace saloam::odometry

@@ -49,8 +49,14 @@ struct EdgeResidual {
 /// The s = 1 case with the analytic Jacobian above (the hot path: every rigid solve).
 class RigidEdgeResidual final : public ceres::SizedCostFunction<3, 4, 3> {
  public:
-  RigidEdgeResidual(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b)
-      : p_(p), a_(a), b_(b), inverse_length_(1.0 / (a - b).norm()) {}
+  RigidEdgeResidual(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) { reset(p, a, b); }
+  /// Another point and line, in place (CostFunctionPool).
+  void reset(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    p_ = p;
+    a_ = a;
+    b_ = b;
+    inverse_length_ = 1.0 / (a - b).norm();
+  }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     Eigen::Matrix<double, 3, 4, Eigen::RowMajor> dp_dq;

@@ -51,6 +51,12 @@ struct PlaneResidual {
 class RigidPlaneResidual final : public ceres::SizedCostFunction<1, 4, 3> {
  public:
   RigidPlaneResidual(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double d) : p_(p), n_(n), d_(d) {}
+  /// Another point and plane, in place (CostFunctionPool).
+  void reset(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double d) {
+    p_ = p;
+    n_ = n;
+    d_ = d;
+  }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     Eigen::Matrix<double, 3, 4, Eigen::RowMajor> dp_dq;

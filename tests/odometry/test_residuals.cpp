@@ -1,13 +1,17 @@
 // Edge and plane residuals: values are the geometric distances, and the Jacobians (analytic
-// for s = 1, automatic for s < 1) match central differences of the functor.
+// for s = 1, automatic for s < 1) match central differences of the functor; residuals reused
+// by the pool evaluate as new ones.
 
 #include <gtest/gtest.h>
 
 #include <memory>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <ceres/numeric_diff_cost_function.h>
 
+#include "core/residuals/cost_function_pool.hpp"
 #include "core/residuals/edge_residual.hpp"
 #include "core/residuals/plane_residual.hpp"
 
@@ -123,6 +127,50 @@ TEST(PlaneResidual, JacobianMatchesNumericDerivative) {
     SCOPED_TRACE(trial);
     expect_jacobians_match<PlaneResidual, 1>(PlaneResidual::Create(p, n, d, s), PlaneResidual(p, n, d, s),
                                              random_pose(rng));
+  }
+}
+
+// Evaluates residual and Jacobians of two cost functions at `pose`: equal bit for bit.
+void expect_same_evaluation(ceres::CostFunction& a, ceres::CostFunction& b, Pose pose) {
+  ASSERT_EQ(a.num_residuals(), b.num_residuals());
+  const int n = a.num_residuals();
+  const double* parameters[2] = {pose.q, pose.t};
+  std::vector<double> ra(n), rb(n), qa(4 * n), qb(4 * n), ta(3 * n), tb(3 * n);
+  double* ja[2] = {qa.data(), ta.data()};
+  double* jb[2] = {qb.data(), tb.data()};
+  ASSERT_TRUE(a.Evaluate(parameters, ra.data(), ja));
+  ASSERT_TRUE(b.Evaluate(parameters, rb.data(), jb));
+  EXPECT_EQ(ra, rb);
+  EXPECT_EQ(qa, qb);
+  EXPECT_EQ(ta, tb);
+}
+
+TEST(CostFunctionPool, ReusedResidualsEvaluateAsNewOnesAndAreKeptInPlace) {
+  std::mt19937_64 rng(3);
+  CostFunctionPool pool;
+  std::vector<ceres::CostFunction*> first_round;
+  for (int round = 0; round < 3; ++round) {
+    pool.clear();
+    std::vector<ceres::CostFunction*> handed_out;
+    for (int k = 0; k < 20; ++k) {
+      const Eigen::Vector3d p = random_point(rng), a = random_point(rng), b = random_point(rng), c = random_point(rng);
+      const double s = k % 5 == 4 ? 0.5 : 1.0;  // a few in-sweep ones: new each time, owned by the pool
+      const Pose pose = random_pose(rng);
+      ceres::CostFunction* edge = pool.edge(p, a, b, s);
+      ceres::CostFunction* plane = pool.plane(p, a, b, c, s);
+      const std::unique_ptr<ceres::CostFunction> new_edge(EdgeResidual::Create(p, a, b, s));
+      const std::unique_ptr<ceres::CostFunction> new_plane(PlaneResidual::Create(p, a, b, c, s));
+      SCOPED_TRACE("round " + std::to_string(round) + " residual " + std::to_string(k));
+      expect_same_evaluation(*edge, *new_edge, pose);
+      expect_same_evaluation(*plane, *new_plane, pose);
+      if (s >= 1.0) {
+        handed_out.push_back(edge);
+        handed_out.push_back(plane);
+      }
+    }
+    // The rigid ones are the same objects from round to round (no allocation once grown).
+    if (round == 0) first_round = handed_out;
+    EXPECT_EQ(handed_out, first_round);
   }
 }
 
