@@ -38,16 +38,21 @@ void VoxelFilter::run(std::span<const preprocess::LabelledPoint> points, std::sp
     run.z += p.z_m;
     run.s += p.sweep_fraction;
   }
-  std::sort(runs_.begin(), runs_.end());
-  for (std::size_t begin = 0; begin < runs_.size();) {
-    Run total = runs_[begin];
+  // Sorted by key, then by first point: the runs are numbered in order of their first point, so
+  // (key, number) pairs sort the same and move a third of the bytes.
+  order_.resize(runs_.size());
+  for (std::size_t r = 0; r < runs_.size(); ++r) order_[r] = {runs_[r].key, static_cast<std::uint32_t>(r)};
+  std::sort(order_.begin(), order_.end());
+  for (std::size_t begin = 0; begin < order_.size();) {
+    Run total = runs_[order_[begin].second];
     std::size_t end = begin + 1;
-    for (; end < runs_.size() && runs_[end].key == total.key; ++end) {
-      total.count += runs_[end].count;
-      total.x += runs_[end].x;
-      total.y += runs_[end].y;
-      total.z += runs_[end].z;
-      total.s += runs_[end].s;
+    for (; end < order_.size() && order_[end].first == total.key; ++end) {
+      const Run& run = runs_[order_[end].second];
+      total.count += run.count;
+      total.x += run.x;
+      total.y += run.y;
+      total.z += run.z;
+      total.s += run.s;
     }
     const double n = static_cast<double>(total.count);
     preprocess::LabelledPoint centroid = points[selected[total.first]];  // the voxel's first point

@@ -34,9 +34,9 @@ class VoxelFilter {
     std::uint32_t first = 0;  // position in `selected` of the run's first point
     std::uint32_t count = 0;
     double x = 0.0, y = 0.0, z = 0.0, s = 0.0;
-    bool operator<(const Run& other) const { return key < other.key || (key == other.key && first < other.first); }
   };
   std::vector<Run> runs_;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> order_;  // (key, run), sorted
 };
 
 }  // namespace saloam::features
