@@ -258,7 +258,8 @@ std::optional<std::vector<map::ExportedPoint>> Pipeline::take_map_snapshot() {
 }
 
 void Pipeline::mapping_loop() {
-  const bool lockstep = config_.mode == PipelineMode::kLockstep && config_.mapping_enabled;
+  // Lockstep with mapping: this thread composes the poses (odometry_loop).
+  const bool composes = config_.mode == PipelineMode::kLockstep && config_.mapping_enabled;
   mapping::MappingInput input;
   mapping::MappingOutput out;
   ScanResult result;
@@ -273,7 +274,7 @@ void Pipeline::mapping_loop() {
     }
     if (waited == Channel<mapping::MappingInput>::Waited::kClosed) break;
     if (waited == Channel<mapping::MappingInput>::Waited::kInterrupted) continue;
-    if (lockstep && pending_results_.pop_wait(result)) {  // pushed before `input`: there
+    if (composes && pending_results_.pop_wait(result)) {  // pushed before `input`: there
       compose(input, false, result);
       results_.push_wait(result);
     }
@@ -284,7 +285,7 @@ void Pipeline::mapping_loop() {
     mapping_reports_.try_push(out);
   }
   mapping_reports_.close();
-  if (lockstep) results_.close();  // the last result is pushed
+  if (composes) results_.close();  // the last result is pushed
 }
 
 }  // namespace saloam::pipeline

@@ -22,28 +22,29 @@ int policy_of_this_thread() {
   return policy;
 }
 
-// One test: the switch is process-wide, and its effect is seen on threads started after it.
-TEST(Background, OffKeepsTheDefaultOnSwitchesToBatch) {
-  ASSERT_FALSE(background_scheduling()) << "off by default (offline tools and tests)";
+// The policy of a new thread that enters the background.
+int policy_of_a_background_thread() {
   int policy = -1;
   std::thread([&] {
     enter_background();
     policy = policy_of_this_thread();
   }).join();
-  EXPECT_EQ(policy, SCHED_OTHER);
+  return policy;
+}
+
+// One test: the switch is process-wide, and its effect is seen on threads started after it.
+TEST(Background, OffKeepsTheDefaultOnSwitchesToBatch) {
+  ASSERT_FALSE(background_scheduling()) << "off by default (offline tools and tests)";
+  EXPECT_EQ(policy_of_a_background_thread(), SCHED_OTHER);
   EXPECT_EQ(background_counts().batch, 0U);
 
   set_background_scheduling(true);
-  std::thread([&] {
-    enter_background();
-    policy = policy_of_this_thread();
-  }).join();
-  EXPECT_EQ(policy, SCHED_BATCH);
+  EXPECT_EQ(policy_of_a_background_thread(), SCHED_BATCH);
   EXPECT_EQ(background_counts().batch, 1U);
   EXPECT_EQ(background_counts().refused, 0U);
 
   HelperThread background_helper("test-bg", true), helper("test-fg");
-  int helper_policy = -1;
+  int policy = -1, helper_policy = -1;
   fork_join(&background_helper, [] {}, [&] { policy = policy_of_this_thread(); });
   fork_join(&helper, [] {}, [&] { helper_policy = policy_of_this_thread(); });
   EXPECT_EQ(policy, SCHED_BATCH);
