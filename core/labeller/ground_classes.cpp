@@ -53,6 +53,7 @@ void GroundClassifier::find_curbs(const range_image::RangeImage& image, std::spa
   for (int r = 0; r < image.rows(); ++r) {
     ring_ground_.clear();
     arc_.clear();
+    ring_z_.clear();
     for (std::uint32_t k = image.row_begin(r); k < image.row_end(r); ++k) {
       const std::uint32_t i = order[k];
       if (!ground[i]) continue;
@@ -64,6 +65,7 @@ void GroundClassifier::find_curbs(const range_image::RangeImage& image, std::spa
       }
       ring_ground_.push_back(i);
       arc_.push_back(s);
+      ring_z_.push_back(image.z(i));
     }
     const std::size_t m = ring_ground_.size();
     std::size_t next = 0;  // next return to enter the window
@@ -72,16 +74,16 @@ void GroundClassifier::find_curbs(const range_image::RangeImage& image, std::spa
     high_.clear();
     for (std::size_t k = 0; k < m; ++k) {
       while (next < m && arc_[next] <= arc_[k] + radius) {
-        const float z = image.z(ring_ground_[next]);
-        while (low_.size() > lo_head && image.z(ring_ground_[low_.back()]) >= z) low_.pop_back();
+        const float z = ring_z_[next];
+        while (low_.size() > lo_head && ring_z_[low_.back()] >= z) low_.pop_back();
         low_.push_back(next);
-        while (high_.size() > hi_head && image.z(ring_ground_[high_.back()]) <= z) high_.pop_back();
+        while (high_.size() > hi_head && ring_z_[high_.back()] <= z) high_.pop_back();
         high_.push_back(next);
         ++next;
       }
       while (arc_[low_[lo_head]] < arc_[k] - radius) ++lo_head;
       while (arc_[high_[hi_head]] < arc_[k] - radius) ++hi_head;
-      const float span = image.z(ring_ground_[high_[hi_head]]) - image.z(ring_ground_[low_[lo_head]]);
+      const float span = ring_z_[high_[hi_head]] - ring_z_[low_[lo_head]];
       curb_[ring_ground_[k]] = span > config_.curb_min_m ? 1 : 0;
     }
   }

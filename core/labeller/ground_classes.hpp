@@ -54,6 +54,7 @@ class GroundClassifier {
   std::vector<std::uint32_t> queue_;
   std::vector<std::uint32_t> ring_ground_;
   std::vector<float> arc_;                  ///< arc length along the ring of ring_ground_
+  std::vector<float> ring_z_;               ///< z of ring_ground_, in ring order (read in the windows' loops)
   std::vector<std::size_t> low_, high_;     ///< sliding-window deques (indices into ring_ground_)
   std::vector<std::int32_t> ground_sat_, rough_sat_;  ///< summed-area tables, (rows+1) x (columns+1)
 };
