@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "core/ground/ground_segmenter.hpp"
@@ -77,11 +78,12 @@ struct LabellerConfig {
 
 /// Time per stage of the last label() call, milliseconds (steady clock).
 struct LabellerTimings {
+  double group_ms = 0.0;      ///< points grouped by ring, and the labels back to the scan's order
   double range_image_ms = 0.0;
   double ground_ms = 0.0;
   double segments_ms = 0.0;   ///< outliers, roughness, then segments (clustering, features, rules, poles) || ground classes
   double classify_ms = 0.0;   ///< label words
-  double total_ms() const { return range_image_ms + ground_ms + segments_ms + classify_ms; }
+  double total_ms() const { return group_ms + range_image_ms + ground_ms + segments_ms + classify_ms; }
 };
 
 class RuleBasedLabeller {
@@ -94,13 +96,18 @@ class RuleBasedLabeller {
   void label(const Scan& scan, std::vector<semantic::LabelWord>& out);
 
   const LabellerTimings& timings() const { return timings_; }
-  // The intermediate results of the last call, for tools and tests.
+  // The intermediate results of the last call, for tools and tests: indexed like the scan's
+  // points grouped by ring (grouped_index() maps them back).
   const range_image::RangeImage& image() const { return image_; }
   const ground::GroundResult& ground() const { return ground_result_; }
   const Clusters& clusters() const { return clusters_; }
   const std::vector<SegmentFeatures>& segment_features() const { return features_; }
+  /// Index in the scan of the grouped point k.
+  std::span<const std::uint32_t> grouped_index() const { return grouped_index_; }
 
  private:
+  void group_by_ring(const Scan& scan);
+  void label_grouped(const Scan& scan, std::vector<semantic::LabelWord>& out);
   void mark_outliers();
   void release_feet();
   void compute_texture();
@@ -108,6 +115,10 @@ class RuleBasedLabeller {
 
   LabellerConfig config_;
   std::unique_ptr<parallel::HelperThread> helper_;  // threads >= 2
+  Scan grouped_;                               // the scan's points grouped by ring
+  std::vector<std::uint32_t> grouped_index_;   // index in the scan of grouped_.points[k]
+  std::vector<std::uint32_t> ring_slot_;       // counting sort cursors, per ring
+  std::vector<semantic::LabelWord> grouped_labels_;
   ground::GroundSegmenter ground_;
   RangeClustering clustering_;
   SegmentFeatureExtractor extractor_;

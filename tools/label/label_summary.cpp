@@ -21,6 +21,7 @@ void LabelSummary::add(const std::string& name, std::span<const semantic::LabelW
                        std::span<const semantic::LabelWord> truth) {
   const double labeller_ms = timings.total_ms();
   times_ms_.push_back(labeller_ms);
+  stage_sums_ms_.group_ms += timings.group_ms;
   stage_sums_ms_.range_image_ms += timings.range_image_ms;
   stage_sums_ms_.ground_ms += timings.ground_ms;
   stage_sums_ms_.segments_ms += timings.segments_ms;
@@ -69,8 +70,9 @@ void LabelSummary::print() const {
     fmt::print("labeller: {:.2f} ms/scan mean, {:.2f} min, {:.2f} max (wall clock)\n", mean,
                *std::min_element(times_ms_.begin(), times_ms_.end()), *std::max_element(times_ms_.begin(), times_ms_.end()));
     const double scans = static_cast<double>(times_ms_.size());
-    fmt::print("  per stage, mean ms: range image {:.2f}, ground {:.2f}, segments {:.2f}, label words {:.2f}\n",
-               stage_sums_ms_.range_image_ms / scans, stage_sums_ms_.ground_ms / scans,
+    fmt::print("  per stage, mean ms: grouping by ring {:.2f}, range image {:.2f}, ground {:.2f}, segments {:.2f}, "
+               "label words {:.2f}\n",
+               stage_sums_ms_.group_ms / scans, stage_sums_ms_.range_image_ms / scans, stage_sums_ms_.ground_ms / scans,
                stage_sums_ms_.segments_ms / scans, stage_sums_ms_.classify_ms / scans);
   }
   if (scored_ == 0) return;
