@@ -55,9 +55,11 @@ void FeatureExtractor::extract(std::span<const preprocess::LabelledPoint> points
   kind_.assign(n, 0);
   // The lower rings here, the upper ones (half of the points) on the helper into a set of their
   // own, appended after: every vector stays ring-sorted, in the order one thread gives.
-  std::size_t split = 0;
-  while (split < rings && ring_begin_[split + 1] <= n / 2) ++split;
-  if (helper_ == nullptr) split = rings;
+  std::size_t split = rings;
+  if (helper_ != nullptr) {
+    split = 0;
+    while (split < rings && ring_begin_[split + 1] <= n / 2) ++split;
+  }
   parallel::fork_join(
       helper_, [&] { extract_rings(0, split, here_, out); },
       [&] {

@@ -177,13 +177,6 @@ void RuleBasedLabeller::label(const Scan& scan, std::vector<semantic::LabelWord>
 }
 
 void RuleBasedLabeller::group_by_ring(const Scan& scan) {
-  grouped_.sequence = scan.sequence;
-  grouped_.device_stamp_ns = scan.device_stamp_ns;
-  grouped_.host_stamp_ns = scan.host_stamp_ns;
-  grouped_.host_last_packet_ns = scan.host_last_packet_ns;
-  grouped_.duration_ns = scan.duration_ns;
-  grouped_.packet_count = scan.packet_count;
-  grouped_.close_reason = scan.close_reason;
   const std::size_t n = scan.points.size();
   std::size_t rings = 0;
   for (const LidarPoint& p : scan.points) rings = std::max<std::size_t>(rings, p.ring + 1U);

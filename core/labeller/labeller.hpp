@@ -115,7 +115,7 @@ class RuleBasedLabeller {
 
   LabellerConfig config_;
   std::unique_ptr<parallel::HelperThread> helper_;  // threads >= 2
-  Scan grouped_;                               // the scan's points grouped by ring
+  Scan grouped_;                               // the scan's points grouped by ring (the stages read only points)
   std::vector<std::uint32_t> grouped_index_;   // index in the scan of grouped_.points[k]
   std::vector<std::uint32_t> ring_slot_;       // counting sort cursors, per ring
   std::vector<semantic::LabelWord> grouped_labels_;

@@ -78,17 +78,16 @@ void fork_join(HelperThread* helper, Here&& here, OnHelper&& on_helper) {
   helper->wait();
 }
 
-/// Runs body(begin, end) over [0, n) in two halves: [0, split) here, [split, n) on `helper`
+/// Runs body(begin, end) over [0, n) in two halves: [0, n / 2) here, [n / 2, n) on `helper`
 /// (all here without one). For loops whose iterations read shared inputs and write disjoint
-/// outputs: the result is the one a single thread gives. `split` defaults to the middle; pass
-/// another to balance iterations of unequal cost.
+/// outputs: the result is the one a single thread gives.
 template <typename Body>
-void for_halves(HelperThread* helper, std::size_t n, Body&& body, std::size_t split = ~std::size_t{0}) {
+void for_halves(HelperThread* helper, std::size_t n, Body&& body) {
   if (helper == nullptr) {
     body(std::size_t{0}, n);
     return;
   }
-  const std::size_t mid = split > n ? n / 2 : split;
+  const std::size_t mid = n / 2;
   fork_join(helper, [&] { body(std::size_t{0}, mid); }, [&] { body(mid, n); });
 }
 

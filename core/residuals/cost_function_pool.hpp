@@ -34,8 +34,10 @@ class CostFunctionPool {
   /// PlaneResidual::Create's residual for the plane through j, l, m, owned by the pool.
   ceres::CostFunction* plane(const Eigen::Vector3d& p, const Eigen::Vector3d& j, const Eigen::Vector3d& l,
                              const Eigen::Vector3d& m, double s = 1.0) {
-    const Eigen::Vector3d n = (j - l).cross(j - m).normalized();
-    return plane(p, n, -n.dot(j), s);
+    Eigen::Vector3d n;
+    double d = 0.0;
+    PlaneResidual::through(j, l, m, n, d);
+    return plane(p, n, d, s);
   }
   /// ... for the plane n . x + d = 0, |n| = 1.
   ceres::CostFunction* plane(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double d, double s = 1.0) {

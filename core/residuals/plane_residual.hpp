@@ -31,11 +31,19 @@ struct PlaneResidual {
     return true;
   }
 
+  /// The plane n . x + d = 0 (|n| = 1) through j, l, m (not collinear).
+  static void through(const Eigen::Vector3d& j, const Eigen::Vector3d& l, const Eigen::Vector3d& m,
+                      Eigen::Vector3d& n, double& d) {
+    n = (j - l).cross(j - m).normalized();
+    d = -n.dot(j);
+  }
   /// Plane through j, l, m (not collinear).
   static ceres::CostFunction* Create(const Eigen::Vector3d& p, const Eigen::Vector3d& j, const Eigen::Vector3d& l,
                                      const Eigen::Vector3d& m, double s = 1.0) {
-    const Eigen::Vector3d n = (j - l).cross(j - m).normalized();
-    return Create(p, n, -n.dot(j), s);
+    Eigen::Vector3d n;
+    double d = 0.0;
+    through(j, l, m, n, d);
+    return Create(p, n, d, s);
   }
   /// Plane n . x + d = 0, |n| = 1.
   static ceres::CostFunction* Create(const Eigen::Vector3d& p, const Eigen::Vector3d& n, double d, double s = 1.0);

@@ -66,13 +66,13 @@ TEST(HelperThread, ForHalvesCoversTheRangeOnceWithOrWithoutAHelper) {
       EXPECT_EQ(visits, std::vector<int>(n, 1)) << "n " << n << (h ? " with" : " without") << " a helper";
     }
   }
-  // A chosen split: the first part here, the rest on the helper.
+  // The first half here, the second on the helper.
   std::vector<std::thread::id> by(10);
   for_halves(&helper, by.size(), [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) by[i] = std::this_thread::get_id();
-  }, 3);
+  });
   for (std::size_t i = 0; i < by.size(); ++i) {
-    EXPECT_EQ(by[i] == std::this_thread::get_id(), i < 3) << i;
+    EXPECT_EQ(by[i] == std::this_thread::get_id(), i < 5) << i;
   }
 }
 
