@@ -6,7 +6,33 @@
 
 #include <cassert>
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
 namespace saloam::parallel {
+namespace {
+
+void relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  _mm_pause();
+#endif
+}
+
+// Polls `until` for at most HelperThread::kSpin; true as soon as it holds.
+template <typename Until>
+bool poll(Until until) {
+  const auto deadline = std::chrono::steady_clock::now() + HelperThread::kSpin;
+  for (;;) {
+    for (int i = 0; i < 64; ++i) {
+      if (until()) return true;
+      relax();
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return until();
+  }
+}
+
+}  // namespace
 
 HelperThread::HelperThread(std::string name, bool background)
     : name_(std::move(name)), background_(background), thread_([this] { loop(); }) {}
@@ -28,11 +54,13 @@ void HelperThread::start(void* task, void (*call)(void*)) {
     task_ = task;
     call_ = call;
     error_ = nullptr;
+    busy_.store(true, std::memory_order_release);
   }
-  wake_.notify_one();
+  wake_.notify_one();  // a system call only if the helper already sleeps
 }
 
 void HelperThread::wait() {
+  poll([this] { return !busy_.load(std::memory_order_acquire); });
   std::unique_lock lock(mutex_);
   done_.wait(lock, [this] { return task_ == nullptr; });
   if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
@@ -43,6 +71,11 @@ void HelperThread::loop() {
   if (background_) enter_background();
   std::unique_lock lock(mutex_);
   for (;;) {
+    if (task_ == nullptr && !stop_) {
+      lock.unlock();
+      poll([this] { return busy_.load(std::memory_order_acquire); });
+      lock.lock();
+    }
     wake_.wait(lock, [this] { return task_ != nullptr || stop_; });
     if (task_ == nullptr) return;  // stop, with nothing pending
     void* const task = task_;
@@ -57,6 +90,7 @@ void HelperThread::loop() {
     lock.lock();
     error_ = error;
     task_ = nullptr;
+    busy_.store(false, std::memory_order_release);
     done_.notify_all();
   }
 }

@@ -7,10 +7,15 @@
 //   fork_join(&helper, [&] { a(); }, [&] { b(); });  // b on the helper, a here; both done after
 //   for_halves(&helper, n, [&](std::size_t begin, std::size_t end) { ... });  // a loop in two halves
 //
-// The helper sleeps between tasks on a condition variable rather than spinning: on the 2-core
-// vehicle computer a spinning helper would take the other stages' core. A task handed over
-// costs one wake-up (~10-50 us), so only tasks of a millisecond or more are worth it.
+// A stage hands its helper tasks in bursts (the ground segmenter one per concentric ring, a
+// few hundred microseconds each), and a wake-up through the kernel costs 20-25 us a fork-join on
+// the 2-core vehicle computer. So both sides first poll for a while (kSpin) before they sleep
+// on a condition variable: within a burst a task is handed over and joined in about a
+// microsecond. The polling is bounded: between bursts the helper sleeps, and leaves the core
+// to the other stages.
 
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
@@ -39,6 +44,10 @@ class HelperThread {
   /// Returns once the task has finished; rethrows what it threw.
   void wait();
 
+  /// How long each side polls before it sleeps: the helper for the next task, the caller for
+  /// the helper's end.
+  static constexpr std::chrono::microseconds kSpin{100};
+
  private:
   void start(void* task, void (*call)(void*));
   void loop();
@@ -50,6 +59,8 @@ class HelperThread {
   std::condition_variable done_;
   void* task_ = nullptr;  // guarded by mutex_; non-null while a task is pending or running
   void (*call_)(void*) = nullptr;
+  // Mirror task_ != nullptr for polling without the mutex (set and cleared under it).
+  std::atomic<bool> busy_{false};
   std::exception_ptr error_;
   bool stop_ = false;
   std::thread thread_;  // last: started once the members above exist
