@@ -52,7 +52,8 @@ GroundReference make_reference(const Plane& plane, const Bin& bin, float max_slo
 
 bool is_accepted(BinState s) { return s == BinState::kGround || s == BinState::kReverted; }
 
-GroundSegmenter::GroundSegmenter(const GroundConfig& config) : config_(config), zones_(config.zones) {
+GroundSegmenter::GroundSegmenter(const GroundConfig& config, parallel::HelperThread* helper)
+    : config_(config), helper_(helper), zones_(config.zones) {
   if (config.min_bin_points < 3 || config.seed_points < 1 || config.fit_iterations < 1) {
     throw std::invalid_argument("ground: min_bin_points >= 3, seed_points >= 1 and fit_iterations >= 1 are required");
   }
@@ -63,38 +64,41 @@ GroundSegmenter::GroundSegmenter(const GroundConfig& config) : config_(config), 
 
 // Seeds by z, as Patchwork++ does. (Seeds by height above the inner ring's plane follow long
 // slopes better on synthetic ground but cost 0.05-0.1 F1 on the real KITTI scans.)
-float GroundSegmenter::seed_height(const range_image::RangeImage& image, std::span<const std::uint32_t> points) {
-  z_scratch_.clear();
-  for (std::uint32_t i : points) z_scratch_.push_back(image.z(i));
-  if (z_scratch_.empty()) return std::numeric_limits<float>::quiet_NaN();
-  const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(config_.seed_points), z_scratch_.size());
-  std::nth_element(z_scratch_.begin(), z_scratch_.begin() + static_cast<std::ptrdiff_t>(k - 1), z_scratch_.end());
+float GroundSegmenter::seed_height(const range_image::RangeImage& image, std::span<const std::uint32_t> points,
+                                   std::vector<float>& z) const {
+  z.clear();
+  for (std::uint32_t i : points) z.push_back(image.z(i));
+  if (z.empty()) return std::numeric_limits<float>::quiet_NaN();
+  const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(config_.seed_points), z.size());
+  std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(k - 1), z.end());
   double sum = 0.0;
-  for (std::size_t j = 0; j < k; ++j) sum += z_scratch_[j];
+  for (std::size_t j = 0; j < k; ++j) sum += z[j];
   return static_cast<float>(sum / static_cast<double>(k));
 }
 
-void GroundSegmenter::fit_bin(const range_image::RangeImage& image, int bin, const GroundReference& prior, BinFit& fit) {
+void GroundSegmenter::fit_bin(const range_image::RangeImage& image, int bin, const GroundReference& prior,
+                              FitScratch& scratch, BinFit& fit) const {
+  std::vector<std::uint32_t>& candidates = scratch.candidates;
   const std::span<const std::uint32_t> points(bin_points_.data() + bin_begin_[bin], bin_begin_[bin + 1] - bin_begin_[bin]);
   const int zone = zones_.bin(bin).zone;
   fit.valid = false;
   fit.inliers.clear();
   // Returns far below the ground of the inner ring are reflections: never seeds nor ground.
-  candidates_.clear();
+  candidates.clear();
   for (std::uint32_t i : points) {
     const float floor_z = prior.height_at(image.x(i), image.y(i), image.range_xy(i)) - config_.seed_floor_m -
                           config_.seed_floor_per_m * image.range_xy(i);
-    if (image.z(i) >= floor_z) candidates_.push_back(i);
+    if (image.z(i) >= floor_z) candidates.push_back(i);
   }
 
   // R-VPF: near the sensor the lowest points of a bin can be the foot of a wall; peel off
   // vertical planes found among them before fitting the ground.
   if (zone == 0) {
     for (int it = 0; it < config_.fit_iterations; ++it) {
-      const float h = seed_height(image, candidates_);
+      const float h = seed_height(image, candidates, scratch.z);
       if (std::isnan(h)) break;
       Moments m;
-      for (std::uint32_t i : candidates_) {
+      for (std::uint32_t i : candidates) {
         if (image.z(i) < h + config_.wall_seed_height_m) {
           m.add(image.x(i), image.y(i), image.z(i));
         }
@@ -102,21 +106,21 @@ void GroundSegmenter::fit_bin(const range_image::RangeImage& image, int bin, con
       if (m.n < 3.0) break;
       const Plane wall = fit_plane(m);
       if (wall.normal.z() >= config_.min_uprightness) break;
-      kept_.clear();
-      for (std::uint32_t i : candidates_) {
+      scratch.kept.clear();
+      for (std::uint32_t i : candidates) {
         if (std::fabs(wall.signed_distance(image.x(i), image.y(i), image.z(i))) >= config_.wall_inlier_distance_m) {
-          kept_.push_back(i);
+          scratch.kept.push_back(i);
         }
       }
-      candidates_.swap(kept_);
+      candidates.swap(scratch.kept);
     }
   }
 
   // R-GPF: seed plane from the lowest points, then grow it over the inliers.
-  const float h = seed_height(image, candidates_);
+  const float h = seed_height(image, candidates, scratch.z);
   if (std::isnan(h)) return;
   Moments seeds;
-  for (std::uint32_t i : candidates_) {
+  for (std::uint32_t i : candidates) {
     const float z = image.z(i);
     if (z < h + config_.seed_height_m) {
       seeds.add(image.x(i), image.y(i), z);
@@ -127,7 +131,7 @@ void GroundSegmenter::fit_bin(const range_image::RangeImage& image, int bin, con
   for (int it = 0; it < config_.fit_iterations; ++it) {
     Moments m;
     fit.inliers.clear();
-    for (std::uint32_t i : candidates_) {
+    for (std::uint32_t i : candidates) {
       if (plane.signed_distance(image.x(i), image.y(i), image.z(i)) < config_.inlier_distance_m) {
         m.add(image.x(i), image.y(i), image.z(i));
         fit.inliers.push_back(i);
@@ -150,21 +154,20 @@ void GroundSegmenter::segment(const range_image::RangeImage& image, GroundResult
   out.reference.assign(static_cast<std::size_t>(bins), flat_ground(config_.sensor_height_m));
 
   // Counting sort of the points into their bins, in range-image order (deterministic).
+  const std::span<const std::uint32_t> order = image.order();
   bin_of_.assign(n, -1);
+  parallel::for_halves(helper_, order.size(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) bin_of_[order[k]] = zones_.bin_of(image.range_xy(order[k]), image.azimuth(order[k]));
+  });
   bin_begin_.assign(static_cast<std::size_t>(bins) + 1, 0);
-  for (std::uint32_t i : image.order()) {
-    const int b = zones_.bin_of(image.range_xy(i), image.azimuth(i));
-    bin_of_[i] = b;
-    if (b >= 0) ++bin_begin_[static_cast<std::size_t>(b) + 1];
+  for (std::uint32_t i : order) {
+    if (bin_of_[i] >= 0) ++bin_begin_[static_cast<std::size_t>(bin_of_[i]) + 1];
   }
   for (int b = 0; b < bins; ++b) bin_begin_[b + 1] += bin_begin_[b];
   bin_points_.resize(bin_begin_[bins]);
-  {
-    std::vector<std::uint32_t>& cursor = kept_;
-    cursor.assign(bin_begin_.begin(), bin_begin_.end() - 1);
-    for (std::uint32_t i : image.order()) {
-      if (bin_of_[i] >= 0) bin_points_[cursor[static_cast<std::size_t>(bin_of_[i])]++] = i;
-    }
+  cursor_.assign(bin_begin_.begin(), bin_begin_.end() - 1);
+  for (std::uint32_t i : order) {
+    if (bin_of_[i] >= 0) bin_points_[cursor_[static_cast<std::size_t>(bin_of_[i])]++] = i;
   }
 
   std::vector<float> ring_flatness;
@@ -175,18 +178,27 @@ void GroundSegmenter::segment(const range_image::RangeImage& image, GroundResult
     const bool checked = k < config_.elevation_rings;
     ring_flatness.clear();
     std::vector<int> elevated;
+    // A bin's fit reads only the references of the ring inside: the ring's sectors in halves.
+    const auto fit_sectors = [&](int begin, int end, FitScratch& scratch) {
+      for (int s = begin; s < end; ++s) {
+        const int b = first + s;
+        BinFit& fit = ring_fits_[static_cast<std::size_t>(s)];
+        fit.valid = false;
+        if (bin_begin_[b + 1] - bin_begin_[b] < static_cast<std::uint32_t>(config_.min_bin_points)) continue;
+        const int inner = zones_.inner_neighbour(b);
+        fit_bin(image, b, out.reference[static_cast<std::size_t>(inner >= 0 ? inner : b)], scratch, fit);
+      }
+    };
+    parallel::fork_join(
+        helper_, [&] { fit_sectors(0, sectors / 2, here_); },
+        [&] { fit_sectors(sectors / 2, sectors, helper_scratch_); });
     for (int s = 0; s < sectors; ++s) {
       const int b = first + s;
-      BinFit& fit = ring_fits_[static_cast<std::size_t>(s)];
-      fit.valid = false;
+      const BinFit& fit = ring_fits_[static_cast<std::size_t>(s)];
       const std::uint32_t count = bin_begin_[b + 1] - bin_begin_[b];
       BinState& state = out.bin_state[static_cast<std::size_t>(b)];
       if (count == 0) continue;
       state = BinState::kSparse;
-      if (count < static_cast<std::uint32_t>(config_.min_bin_points)) continue;
-      const int inner = zones_.inner_neighbour(b);
-      const GroundReference& prior = out.reference[static_cast<std::size_t>(inner >= 0 ? inner : b)];
-      fit_bin(image, b, prior, fit);
       if (!fit.valid) continue;
       const Plane& p = fit.plane;
       out.bin_plane[static_cast<std::size_t>(b)] = p;
@@ -261,16 +273,19 @@ void GroundSegmenter::segment(const range_image::RangeImage& image, GroundResult
   const GroundReference near_ground = flat_ground(config_.sensor_height_m);
   const int last_ring = zones_.concentric_ring_count() - 1;
   const int last_sectors = zones_.ring_sectors(last_ring);
-  for (std::uint32_t i : image.order()) {
-    const float x = image.x(i), y = image.y(i), z = image.z(i);
-    int b = bin_of_[i];
-    if (b < 0 && image.range_xy(i) > config_.zones.min_range_m) {
-      const int s = std::min(static_cast<int>(image.azimuth(i) * static_cast<float>(last_sectors) / 6.2831853F), last_sectors - 1);
-      b = zones_.ring_first_bin(last_ring) + s;
+  parallel::for_halves(helper_, order.size(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::uint32_t i = order[k];
+      const float x = image.x(i), y = image.y(i), z = image.z(i);
+      int b = bin_of_[i];
+      if (b < 0 && image.range_xy(i) > config_.zones.min_range_m) {
+        const int s = std::min(static_cast<int>(image.azimuth(i) * static_cast<float>(last_sectors) / 6.2831853F), last_sectors - 1);
+        b = zones_.ring_first_bin(last_ring) + s;
+      }
+      const GroundReference& ref = b >= 0 ? out.reference[static_cast<std::size_t>(b)] : near_ground;
+      out.height_m[i] = z - ref.height_at(x, y, image.range_xy(i));
     }
-    const GroundReference& ref = b >= 0 ? out.reference[static_cast<std::size_t>(b)] : near_ground;
-    out.height_m[i] = z - ref.height_at(x, y, image.range_xy(i));
-  }
+  });
 }
 
 }  // namespace saloam::ground

@@ -12,6 +12,7 @@
 
 #include "core/ground/concentric_zones.hpp"
 #include "core/ground/plane_fit.hpp"
+#include "core/parallel/helper_thread.hpp"
 #include "core/range_image/range_image.hpp"
 
 namespace saloam::ground {
@@ -77,7 +78,9 @@ struct GroundResult {
 
 class GroundSegmenter {
  public:
-  explicit GroundSegmenter(const GroundConfig& config = {});
+  /// With a `helper` (which must outlive this), each ring's bins are fitted in two halves, one
+  /// on it: the bins of a ring depend only on the ring inside it. Same result as one thread.
+  explicit GroundSegmenter(const GroundConfig& config = {}, parallel::HelperThread* helper = nullptr);
   const GroundConfig& config() const { return config_; }
   const ConcentricZones& zones() const { return zones_; }
   /// Segments the placed points of `image`; `out` is resized to image.point_count().
@@ -89,17 +92,25 @@ class GroundSegmenter {
     bool valid = false;
     std::vector<std::uint32_t> inliers;  ///< scan point indices below plane + inlier_distance
   };
-  void fit_bin(const range_image::RangeImage& image, int bin, const GroundReference& prior, BinFit& fit);
+  // What one thread needs of its own to fit bins.
+  struct FitScratch {
+    std::vector<std::uint32_t> candidates, kept;
+    std::vector<float> z;
+  };
+  void fit_bin(const range_image::RangeImage& image, int bin, const GroundReference& prior, FitScratch& scratch,
+               BinFit& fit) const;
   /// Mean z of the lowest points: the seed height; NaN if there are none.
-  float seed_height(const range_image::RangeImage& image, std::span<const std::uint32_t> points);
+  float seed_height(const range_image::RangeImage& image, std::span<const std::uint32_t> points,
+                    std::vector<float>& z) const;
 
   GroundConfig config_;
+  parallel::HelperThread* helper_;
   ConcentricZones zones_;
   std::vector<std::int32_t> bin_of_;           ///< per point, -1 outside the zones
   std::vector<std::uint32_t> bin_begin_;       ///< bin_count + 1 offsets into bin_points_
   std::vector<std::uint32_t> bin_points_;
-  std::vector<std::uint32_t> candidates_, kept_;
-  std::vector<float> z_scratch_;
+  std::vector<std::uint32_t> cursor_;           ///< counting sort cursors, per bin
+  FitScratch here_, helper_scratch_;
   std::vector<BinFit> ring_fits_;              ///< fits of the bins of the current ring
 };
 

@@ -21,7 +21,7 @@ double ms_since(Clock::time_point& t) {
 RuleBasedLabeller::RuleBasedLabeller(const LabellerConfig& config)
     : config_(config),
       helper_(config.threads >= 2 ? std::make_unique<parallel::HelperThread>("saloam-label2") : nullptr),
-      ground_(config.ground),
+      ground_(config.ground, helper_.get()),
       clustering_(config.clustering),
       poles_(config.poles),
       ground_classifier_(config.ground_classes) {}
@@ -138,10 +138,10 @@ void RuleBasedLabeller::compute_texture() {
 
 // The rest: range-image segments, each named by its shape and texture (mixed ones get a vote
 // per point), and pole-like stacks.
-void RuleBasedLabeller::name_segments(const Scan& scan) {
+void RuleBasedLabeller::name_segments() {
   using namespace semantic;
   clustering_.cluster(image_, mask_, clusters_);
-  extractor_.compute(scan, image_, clusters_, ground_result_.height_m, texture_, features_);
+  extractor_.compute(image_, clusters_, ground_result_.height_m, texture_, features_);
   segment_class_.resize(features_.size());
   segment_mixed_.resize(features_.size());
   bool any_mixed = false;
@@ -161,18 +161,18 @@ void RuleBasedLabeller::name_segments(const Scan& scan) {
 
 // Every stage walks the range image ring by ring and reads each return through its index: in
 // the decoder's order a ring's returns are one firing (64 points) apart, and so are their
-// coordinates in memory. Labelling the points grouped by ring (a stable counting sort: within a
-// ring the firing order is the azimuth order) makes those reads sequential, which cuts the
-// labeller's time by a quarter. The labels are the same: every stage walks the image's order,
-// which the grouping does not change.
+// coordinates in memory. The image therefore holds the points grouped by ring (a stable
+// counting sort: within a ring the firing order is the azimuth order), which makes those reads
+// sequential and cuts the labeller's time by a quarter. The labels are the same: every stage
+// walks the image's order, which the grouping does not change.
 void RuleBasedLabeller::label(const Scan& scan, std::vector<semantic::LabelWord>& out) {
   auto t = Clock::now();
   group_by_ring(scan);
   double group_ms = ms_since(t);
-  label_grouped(grouped_, grouped_labels_);
+  label_grouped(scan, grouped_labels_);
   t = Clock::now();
   out.resize(grouped_labels_.size());
-  for (std::size_t k = 0; k < grouped_labels_.size(); ++k) out[grouped_index_[k]] = grouped_labels_[k];
+  for (std::size_t j = 0; j < out.size(); ++j) out[j] = grouped_labels_[image_index_[j]];
   timings_.group_ms = group_ms + ms_since(t);
 }
 
@@ -183,19 +183,14 @@ void RuleBasedLabeller::group_by_ring(const Scan& scan) {
   ring_slot_.assign(rings + 1, 0);
   for (const LidarPoint& p : scan.points) ++ring_slot_[p.ring + 1U];
   for (std::size_t r = 0; r < rings; ++r) ring_slot_[r + 1] += ring_slot_[r];
-  grouped_.points.resize(n);
-  grouped_index_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t k = ring_slot_[scan.points[i].ring]++;
-    grouped_.points[k] = scan.points[i];
-    grouped_index_[k] = static_cast<std::uint32_t>(i);
-  }
+  image_index_.resize(n);
+  for (std::size_t j = 0; j < n; ++j) image_index_[j] = ring_slot_[scan.points[j].ring]++;
 }
 
 void RuleBasedLabeller::label_grouped(const Scan& scan, std::vector<semantic::LabelWord>& out) {
   using namespace semantic;
   auto t = Clock::now();
-  image_.build(scan, config_.range_image);
+  image_.build(scan, config_.range_image, image_index_);
   timings_.range_image_ms = ms_since(t);
   ground_.segment(image_, ground_result_);
   release_feet();
@@ -206,7 +201,7 @@ void RuleBasedLabeller::label_grouped(const Scan& scan, std::vector<semantic::La
   // The two halves that read the ground split and write disjoint results: the ground's classes
   // (curbs, road, sidewalk) on the helper, the segments of the rest here.
   parallel::fork_join(
-      helper_.get(), [&] { name_segments(scan); },
+      helper_.get(), [&] { name_segments(); },
       [&] { ground_classifier_.classify(image_, ground_result_.ground, ground_rough_, ground_class_); });
   timings_.segments_ms = ms_since(t);
 

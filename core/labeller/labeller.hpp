@@ -97,26 +97,26 @@ class RuleBasedLabeller {
 
   const LabellerTimings& timings() const { return timings_; }
   // The intermediate results of the last call, for tools and tests: indexed like the scan's
-  // points grouped by ring (grouped_index() maps them back).
+  // points grouped by ring (image_index() says where each scan point went).
   const range_image::RangeImage& image() const { return image_; }
   const ground::GroundResult& ground() const { return ground_result_; }
   const Clusters& clusters() const { return clusters_; }
   const std::vector<SegmentFeatures>& segment_features() const { return features_; }
-  /// Index in the scan of the grouped point k.
-  std::span<const std::uint32_t> grouped_index() const { return grouped_index_; }
+  /// Index in the image (and in the results above) of the scan's point j.
+  std::span<const std::uint32_t> image_index() const { return image_index_; }
 
  private:
   void group_by_ring(const Scan& scan);
+  /// Labels the image's points, which are the scan's grouped by ring.
   void label_grouped(const Scan& scan, std::vector<semantic::LabelWord>& out);
   void mark_outliers();
   void release_feet();
   void compute_texture();
-  void name_segments(const Scan& scan);
+  void name_segments();
 
   LabellerConfig config_;
   std::unique_ptr<parallel::HelperThread> helper_;  // threads >= 2
-  Scan grouped_;                               // the scan's points grouped by ring (the stages read only points)
-  std::vector<std::uint32_t> grouped_index_;   // index in the scan of grouped_.points[k]
+  std::vector<std::uint32_t> image_index_;     // the scan's points grouped by ring: image index of scan point j
   std::vector<std::uint32_t> ring_slot_;       // counting sort cursors, per ring
   std::vector<semantic::LabelWord> grouped_labels_;
   ground::GroundSegmenter ground_;

@@ -8,7 +8,7 @@
 
 namespace saloam::labeller {
 
-void SegmentFeatureExtractor::compute(const Scan& scan, const range_image::RangeImage& image, const Clusters& clusters,
+void SegmentFeatureExtractor::compute(const range_image::RangeImage& image, const Clusters& clusters,
                                       std::span<const float> height_m, std::span<const std::uint8_t> texture,
                                       std::vector<SegmentFeatures>& out) {
   const auto count = static_cast<std::size_t>(clusters.count);
@@ -39,7 +39,7 @@ void SegmentFeatureExtractor::compute(const Scan& scan, const range_image::Range
     s.sx += x; s.sy += y; s.sz += z;
     s.sxx += x * x; s.syy += y * y; s.szz += z * z; s.sxy += x * y; s.sxz += x * z; s.syz += y * z;
     s.range += image.range_xy(i);
-    s.intensity += scan.points[i].intensity;
+    s.intensity += image.intensity(i);
     s.smooth += texture[i] == kSmooth ? 1.0 : 0.0;
     s.rough += texture[i] == kRough ? 1.0 : 0.0;
     s.hmin = std::min(s.hmin, height_m[i]);

@@ -39,9 +39,8 @@ enum Texture : std::uint8_t { kTextureUnknown = 0, kSmooth = 1, kRough = 2 };
 /// Computes the features of every segment; storage is reused across scans.
 class SegmentFeatureExtractor {
  public:
-  void compute(const Scan& scan, const range_image::RangeImage& image, const Clusters& clusters,
-               std::span<const float> height_m, std::span<const std::uint8_t> texture,
-               std::vector<SegmentFeatures>& out);
+  void compute(const range_image::RangeImage& image, const Clusters& clusters, std::span<const float> height_m,
+               std::span<const std::uint8_t> texture, std::vector<SegmentFeatures>& out);
 
  private:
   struct Sums {

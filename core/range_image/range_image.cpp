@@ -20,11 +20,15 @@ int RangeImage::column_of(float azimuth_rad) const {
   return std::clamp(c, 0, columns_ - 1);
 }
 
-void RangeImage::build(const Scan& scan, const RangeImageConfig& config) {
+void RangeImage::build(const Scan& scan, const RangeImageConfig& config, std::span<const std::uint32_t> place) {
   if (config.columns < 1 || config.columns > 0xFFFF) {
     throw std::invalid_argument("range image: columns must be 1..65535, not " + std::to_string(config.columns));
   }
   const std::size_t n = scan.points.size();
+  if (!place.empty() && place.size() != n) {
+    throw std::invalid_argument("range image: the permutation has " + std::to_string(place.size()) + " entries for " +
+                                std::to_string(n) + " points");
+  }
   if (n > 0xFFFFFFFEu) throw std::invalid_argument("range image: too many points");
   columns_ = config.columns;
   x_.resize(n);
@@ -33,14 +37,17 @@ void RangeImage::build(const Scan& scan, const RangeImageConfig& config) {
   range_.resize(n);
   range_xy_.resize(n);
   azimuth_.resize(n);
+  intensity_.resize(n);
   row_.resize(n);
   column_.resize(n);
   position_.resize(n);
 
   const float min_range2 = config.min_range_m * config.min_range_m;
   int max_ring = -1;
-  for (std::size_t i = 0; i < n; ++i) {
-    const LidarPoint& p = scan.points[i];
+  // Read in the scan's order, written in the image's: the scan is read once, sequentially.
+  for (std::size_t j = 0; j < n; ++j) {
+    const LidarPoint& p = scan.points[j];
+    const std::size_t i = place.empty() ? j : place[j];
     x_[i] = p.x_m;
     y_[i] = p.y_m;
     z_[i] = p.z_m;
@@ -51,6 +58,7 @@ void RangeImage::build(const Scan& scan, const RangeImageConfig& config) {
     float az = -fast_atan2(p.y_m, p.x_m);  // clockwise, as the sensor turns
     if (az < 0.0F) az += kTwoPi;
     azimuth_[i] = az;
+    intensity_[i] = p.intensity;
     const bool ok = std::isfinite(r2) && r2 >= min_range2;
     row_[i] = ok ? p.ring : kNotPlaced;
     if (ok) max_ring = std::max<int>(max_ring, p.ring);

@@ -22,15 +22,17 @@ class RangeImage {
   /// Sentinel row of points that were not placed (non-finite, or closer than min_range_m).
   static constexpr std::uint16_t kNotPlaced = 0xFFFF;
 
-  /// Builds the image of `scan`, reusing storage. Rows = largest ring + 1.
-  void build(const Scan& scan, const RangeImageConfig& config = {});
+  /// Builds the image of `scan`, reusing storage. Rows = largest ring + 1. With `place` (a
+  /// permutation, such as the scan's points grouped by ring), scan.points[j] is the image's
+  /// point place[j]; without, it is point j.
+  void build(const Scan& scan, const RangeImageConfig& config = {}, std::span<const std::uint32_t> place = {});
 
   int rows() const { return rows_; }
   int columns() const { return columns_; }
   std::size_t point_count() const { return row_.size(); }
   std::size_t placed_count() const { return order_.size(); }
 
-  // Per point, indexed like scan.points.
+  // Per point, indexed like scan.points (or as `place` put them).
   bool placed(std::uint32_t i) const { return row_[i] != kNotPlaced; }
   std::uint16_t row(std::uint32_t i) const { return row_[i]; }
   std::uint16_t column(std::uint32_t i) const { return column_[i]; }
@@ -42,6 +44,7 @@ class RangeImage {
   float range(std::uint32_t i) const { return range_[i]; }        ///< 3-D range, m
   float range_xy(std::uint32_t i) const { return range_xy_[i]; }  ///< horizontal range, m
   float azimuth(std::uint32_t i) const { return azimuth_[i]; }    ///< clockwise from x, [0, 2 pi)
+  float intensity(std::uint32_t i) const { return intensity_[i]; }
 
   /// Placed points, row by row, in column order within a row.
   std::span<const std::uint32_t> order() const { return order_; }
@@ -80,7 +83,7 @@ class RangeImage {
  private:
   int rows_ = 0;
   int columns_ = 0;
-  std::vector<float> x_, y_, z_, range_, range_xy_, azimuth_;
+  std::vector<float> x_, y_, z_, range_, range_xy_, azimuth_, intensity_;
   std::vector<std::uint16_t> row_, column_;
   std::vector<std::uint32_t> position_;
   std::vector<std::uint32_t> order_;

@@ -197,7 +197,7 @@ labeller::SegmentFeatures features_of(const std::vector<Eigen::Vector3f>& points
   const std::vector<std::uint8_t> texture(points.size(), labeller::kSmooth);
   labeller::SegmentFeatureExtractor extractor;
   std::vector<labeller::SegmentFeatures> out;
-  extractor.compute(scan, image, clusters, height, texture, out);
+  extractor.compute(image, clusters, height, texture, out);
   return out.at(0);
 }
 
