@@ -19,10 +19,11 @@ void relax() {
 #endif
 }
 
-// Polls `until` for at most HelperThread::kSpin; true as soon as it holds.
+// Polls `until` for at most `spin`; true as soon as it holds.
 template <typename Until>
-bool poll(Until until) {
-  const auto deadline = std::chrono::steady_clock::now() + HelperThread::kSpin;
+bool poll(std::chrono::microseconds spin, Until until) {
+  if (spin.count() == 0) return until();
+  const auto deadline = std::chrono::steady_clock::now() + spin;
   for (;;) {
     for (int i = 0; i < 64; ++i) {
       if (until()) return true;
@@ -35,7 +36,10 @@ bool poll(Until until) {
 }  // namespace
 
 HelperThread::HelperThread(std::string name, bool background)
-    : name_(std::move(name)), background_(background), thread_([this] { loop(); }) {}
+    : name_(std::move(name)),
+      background_(background),
+      spin_(background ? std::chrono::microseconds{0} : kSpin),
+      thread_([this] { loop(); }) {}
 
 HelperThread::~HelperThread() {
   {
@@ -60,7 +64,7 @@ void HelperThread::start(void* task, void (*call)(void*)) {
 }
 
 void HelperThread::wait() {
-  poll([this] { return !busy_.load(std::memory_order_acquire); });
+  poll(spin_, [this] { return !busy_.load(std::memory_order_acquire); });
   std::unique_lock lock(mutex_);
   done_.wait(lock, [this] { return task_ == nullptr; });
   if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
@@ -73,7 +77,7 @@ void HelperThread::loop() {
   for (;;) {
     if (task_ == nullptr && !stop_) {
       lock.unlock();
-      poll([this] { return busy_.load(std::memory_order_acquire); });
+      poll(spin_, [this] { return busy_.load(std::memory_order_acquire); });
       lock.lock();
     }
     wake_.wait(lock, [this] { return task_ != nullptr || stop_; });

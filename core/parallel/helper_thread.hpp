@@ -9,10 +9,11 @@
 //
 // A stage hands its helper tasks in bursts (the ground segmenter one per concentric ring, a
 // few hundred microseconds each), and a wake-up through the kernel costs 20-25 us a fork-join on
-// the 2-core vehicle computer. So both sides first poll for a while (kSpin) before they sleep
-// on a condition variable: within a burst a task is handed over and joined in about a
-// microsecond. The polling is bounded: between bursts the helper sleeps, and leaves the core
-// to the other stages.
+// the 2-core vehicle computer. So both sides of a helper on the pose's path (not a background
+// one) first poll for a while (kSpin) before they sleep on a condition variable: within a
+// burst a task is handed over and joined in about a microsecond. The polling is bounded:
+// between bursts the helper sleeps, and leaves the core to the other stages. A background
+// helper (mapping's) never polls: there the cycles matter more than the microseconds.
 
 #include <atomic>
 #include <chrono>
@@ -29,7 +30,7 @@ namespace saloam::parallel {
 class HelperThread {
  public:
   /// `name`: the thread's name in top and /proc (at most 15 characters). A `background` helper
-  /// enters background scheduling (background.hpp), as the thread it helps should.
+  /// enters background scheduling (background.hpp), as the thread it helps should, and never polls.
   explicit HelperThread(std::string name, bool background = false);
   ~HelperThread();  ///< waits for a running task, then stops the thread
   HelperThread(const HelperThread&) = delete;
@@ -44,9 +45,10 @@ class HelperThread {
   /// Returns once the task has finished; rethrows what it threw.
   void wait();
 
-  /// How long each side polls before it sleeps: the helper for the next task, the caller for
-  /// the helper's end.
-  static constexpr std::chrono::microseconds kSpin{100};
+  /// How long each side polls before it sleeps, the helper for the next task, the caller for
+  /// the helper's end: long enough for the gaps within a burst, short enough not to take much
+  /// of a core the other stages need when the pipeline runs flat out.
+  static constexpr std::chrono::microseconds kSpin{20};
 
  private:
   void start(void* task, void (*call)(void*));
@@ -54,6 +56,7 @@ class HelperThread {
 
   std::string name_;
   bool background_;
+  std::chrono::microseconds spin_;
   std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable done_;

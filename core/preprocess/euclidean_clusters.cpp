@@ -1,7 +1,6 @@
 #include "core/preprocess/euclidean_clusters.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 
@@ -17,21 +16,29 @@ std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z) {
          ((static_cast<std::uint64_t>(y + kOffset) & kMask) << kBits) | (static_cast<std::uint64_t>(z + kOffset) & kMask);
 }
 
-// Voxel offsets that can hold a point within the tolerance of a point of the centre voxel,
-// for voxels of edge tolerance / sqrt(3): up to two voxels away, except the (2, 2, 2)
-// corners; only the half with a positive first non-zero component (the pair is symmetric).
-std::vector<std::array<int, 3>> neighbour_offsets() {
-  std::vector<std::array<int, 3>> offsets;
-  for (int dx = -2; dx <= 2; ++dx) {
+// Voxels that can hold a point within the tolerance of a point of the centre voxel, for
+// voxels of edge tolerance / sqrt(3): up to two voxels away, except the (2, 2, 2) corners; only
+// the half with a positive first non-zero offset (the pair is symmetric). As columns: an (x, y)
+// offset and its z offsets, which are consecutive keys (z is the key's lowest field), so that
+// one search finds a column's voxels.
+struct Column {
+  int dx, dy, dz_min, dz_max;
+};
+
+std::vector<Column> neighbour_columns() {
+  std::vector<Column> columns;
+  for (int dx = 0; dx <= 2; ++dx) {
     for (int dy = -2; dy <= 2; ++dy) {
-      for (int dz = -2; dz <= 2; ++dz) {
-        const int far = (std::abs(dx) == 2) + (std::abs(dy) == 2) + (std::abs(dz) == 2);
-        const bool positive = dx > 0 || (dx == 0 && (dy > 0 || (dy == 0 && dz > 0)));
-        if (far < 3 && positive) offsets.push_back({dx, dy, dz});
+      if (dx == 0 && dy < 0) continue;
+      if (dx == 0 && dy == 0) {
+        columns.push_back({0, 0, 1, 2});
+      } else {
+        const int reach = std::abs(dx) == 2 && std::abs(dy) == 2 ? 1 : 2;  // no (2, 2, 2) corners
+        columns.push_back({dx, dy, -reach, reach});
       }
     }
   }
-  return offsets;
+  return columns;
 }
 
 }  // namespace
@@ -69,7 +76,7 @@ bool EuclideanClusters::touching(std::span<const LabelledPoint> points, std::uin
 // a voxel is connected by construction; voxels are then joined when any of their point pairs
 // is within the tolerance: exact single linkage without a search per point.
 void EuclideanClusters::run(std::span<const LabelledPoint> points, float tolerance_m) {
-  static const std::vector<std::array<int, 3>> kOffsets = neighbour_offsets();
+  static const std::vector<Column> kColumns = neighbour_columns();
   const auto n = static_cast<std::uint32_t>(points.size());
   sizes_.clear();
   cluster_of_.assign(n, 0);
@@ -100,12 +107,13 @@ void EuclideanClusters::run(std::span<const LabelledPoint> points, float toleran
   for (std::uint32_t v = 0; v < voxels; ++v) {
     const LabelledPoint& p = points[keyed_[voxel_begin_[v]].second];
     const std::int64_t x = cell(p.x_m), y = cell(p.y_m), z = cell(p.z_m);
-    for (const auto& d : kOffsets) {
-      const std::uint64_t key = pack(x + d[0], y + d[1], z + d[2]);
-      const auto it = std::lower_bound(voxel_key_.begin(), voxel_key_.end(), key);
-      if (it == voxel_key_.end() || *it != key) continue;
-      const auto u = static_cast<std::uint32_t>(it - voxel_key_.begin());
-      if (find(u) != find(v) && touching(points, v, u, tolerance_sq)) unite(u, v);
+    for (const Column& c : kColumns) {
+      const std::uint64_t last = pack(x + c.dx, y + c.dy, z + c.dz_max);
+      auto it = std::lower_bound(voxel_key_.begin(), voxel_key_.end(), pack(x + c.dx, y + c.dy, z + c.dz_min));
+      for (; it != voxel_key_.end() && *it <= last; ++it) {
+        const auto u = static_cast<std::uint32_t>(it - voxel_key_.begin());
+        if (find(u) != find(v) && touching(points, v, u, tolerance_sq)) unite(u, v);
+      }
     }
   }
 
