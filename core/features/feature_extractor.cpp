@@ -32,10 +32,17 @@ FeatureExtractor::FeatureExtractor(FeatureConfig config, parallel::HelperThread*
 
 void FeatureExtractor::extract(std::span<const preprocess::LabelledPoint> points, std::uint64_t scan_sequence,
                                FeatureSet& out) {
+  extract_all_but_planes(points, scan_sequence, out);
+  extract_planes(out);
+}
+
+void FeatureExtractor::extract_all_but_planes(std::span<const preprocess::LabelledPoint> points,
+                                              std::uint64_t scan_sequence, FeatureSet& out) {
   out.clear();
   out.scan_sequence = scan_sequence;
   out.mode = config_.mode;
   const std::size_t n = points.size();
+  ring_begin_.assign(1, 0);  // no rings until grouped: extract_planes() then adds nothing
   if (n == 0) return;
 
   // Group by ring, keeping each ring's order (a stable counting sort): a decoder interleaves
@@ -55,25 +62,52 @@ void FeatureExtractor::extract(std::span<const preprocess::LabelledPoint> points
   kind_.assign(n, 0);
   // The lower rings here, the upper ones (half of the points) on the helper into a set of their
   // own, appended after: every vector stays ring-sorted, in the order one thread gives.
-  std::size_t split = rings;
+  split_ = rings;
   if (helper_ != nullptr) {
-    split = 0;
-    while (split < rings && ring_begin_[split + 1] <= n / 2) ++split;
+    split_ = 0;
+    while (split_ < rings && ring_begin_[split_ + 1] <= n / 2) ++split_;
   }
   parallel::fork_join(
-      helper_, [&] { extract_rings(0, split, here_, out); },
+      helper_, [&] { extract_rings(0, split_, here_, out); },
       [&] {
         helper_part_.clear();
-        extract_rings(split, rings, helper_scratch_, helper_part_);
+        extract_rings(split_, rings, helper_scratch_, helper_part_);
       });
-  if (split == rings) return;
-  const auto append = [](const std::vector<FeaturePoint>& from, std::vector<FeaturePoint>& to) {
-    to.insert(to.end(), from.begin(), from.end());
-  };
+  if (split_ == rings) return;
   append(helper_part_.sharp_edges, out.sharp_edges);
   append(helper_part_.edges, out.edges);
   append(helper_part_.flat_planes, out.flat_planes);
+}
+
+void FeatureExtractor::extract_planes(FeatureSet& out) {
+  out.planes.clear();
+  const std::size_t rings = ring_begin_.size() - 1;
+  parallel::fork_join(
+      helper_, [&] { planes_of_rings(0, std::min(split_, rings), here_, out); },
+      [&] {
+        helper_part_.planes.clear();
+        planes_of_rings(std::min(split_, rings), rings, helper_scratch_, helper_part_);
+      });
   append(helper_part_.planes, out.planes);
+}
+
+void FeatureExtractor::append(const std::vector<FeaturePoint>& from, std::vector<FeaturePoint>& to) {
+  to.insert(to.end(), from.begin(), from.end());
+}
+
+// Down-sampled less-flat planes: the points that cull_sector() left (neither edges nor flat)
+// among the plane candidates of the sectors, [first, last - 1] of each ring (A-LOAM's range).
+void FeatureExtractor::planes_of_rings(std::size_t first_ring, std::size_t end_ring, RingScratch& scratch,
+                                       FeatureSet& out) {
+  for (std::size_t r = first_ring; r < end_ring; ++r) {
+    const std::size_t begin = ring_begin_[r], end = ring_begin_[r + 1];
+    if (end - begin < kMinRingPoints) continue;
+    scratch.ring_planes.clear();
+    for (std::size_t i = begin + kCurvatureHalfWindow; i + 1 < end - kCurvatureHalfWindow; ++i) {
+      if (kind_[i] <= 0 && (candidate_[i] & kPlaneCandidate) != 0) scratch.ring_planes.push_back(static_cast<std::uint32_t>(i));
+    }
+    scratch.voxel_filter.run(ordered_, scratch.ring_planes, voxel_m_, config_.mode == FeatureMode::kSemantic, out.planes);
+  }
 }
 
 void FeatureExtractor::extract_rings(std::size_t first_ring, std::size_t end_ring, RingScratch& scratch,
@@ -83,8 +117,7 @@ void FeatureExtractor::extract_rings(std::size_t first_ring, std::size_t end_rin
 
 void FeatureExtractor::extract_ring(std::size_t begin, std::size_t end, RingScratch& scratch, FeatureSet& out) {
   constexpr std::size_t h = kCurvatureHalfWindow;
-  // A-LOAM keeps a ring when scanEndInd - scanStartInd >= 6, i.e. at least 2h + 7 points.
-  if (end - begin < 2 * h + 7) return;
+  if (end - begin < kMinRingPoints) return;
   const std::size_t first = begin + h;  // A-LOAM scanStartInd
   const std::size_t last = end - h - 1;  // A-LOAM scanEndInd
   // c_i = |sum_{k=-h..h} p_{i+k} - (2h + 1) p_i|^2 with a sliding window sum (in double,
@@ -114,7 +147,6 @@ void FeatureExtractor::extract_ring(std::size_t begin, std::size_t end, RingScra
               candidate_.begin() + static_cast<std::ptrdiff_t>(end), kEdgeCandidate | kPlaneCandidate);
   }
 
-  scratch.ring_planes.clear();
   const std::size_t sectors = config_.sectors_per_ring;
   const std::size_t span = last - first;
   for (std::size_t j = 0; j < sectors; ++j) {
@@ -122,7 +154,6 @@ void FeatureExtractor::extract_ring(std::size_t begin, std::size_t end, RingScra
     const std::size_t ep_plus_1 = first + span * (j + 1) / sectors;  // A-LOAM ep = this - 1
     if (ep_plus_1 > sp) cull_sector(sp, ep_plus_1 - 1, scratch, out);
   }
-  scratch.voxel_filter.run(ordered_, scratch.ring_planes, voxel_m_, config_.mode == FeatureMode::kSemantic, out.planes);
 }
 
 bool FeatureExtractor::edge_ok(std::size_t i) const {
@@ -205,10 +236,6 @@ void FeatureExtractor::cull_sector(std::size_t sp, std::size_t ep, RingScratch& 
       suppress_neighbours(i);
       return true;
     });
-  }
-
-  for (std::size_t i = sp; i <= ep; ++i) {
-    if (kind_[i] <= 0 && (candidate_[i] & kPlaneCandidate) != 0) scratch.ring_planes.push_back(static_cast<std::uint32_t>(i));
   }
 }
 

@@ -45,6 +45,15 @@ class FeatureExtractor {
   /// points, each ring in the order given). Reuses `out`'s memory.
   void extract(std::span<const preprocess::LabelledPoint> points, std::uint64_t scan_sequence, FeatureSet& out);
 
+  /// extract() in two steps, for a caller that needs the less-flat planes later than the rest:
+  /// frame-to-frame registration matches only sharp edges and flat planes, and the planes'
+  /// down-sampling (a third of the extraction) can wait until the pose is out. The first step
+  /// fills all but out.planes; the second adds those, exactly as extract() would, and must
+  /// follow before the next scan.
+  void extract_all_but_planes(std::span<const preprocess::LabelledPoint> points, std::uint64_t scan_sequence,
+                              FeatureSet& out);
+  void extract_planes(FeatureSet& out);
+
  private:
   // What one thread needs of its own to extract rings (rings are independent of each other).
   struct RingScratch {
@@ -55,6 +64,10 @@ class FeatureExtractor {
   };
   void extract_rings(std::size_t first_ring, std::size_t end_ring, RingScratch& scratch, FeatureSet& out);
   void extract_ring(std::size_t begin, std::size_t end, RingScratch& scratch, FeatureSet& out);
+  void planes_of_rings(std::size_t first_ring, std::size_t end_ring, RingScratch& scratch, FeatureSet& out);
+  static void append(const std::vector<FeaturePoint>& from, std::vector<FeaturePoint>& to);
+  /// A-LOAM keeps a ring when scanEndInd - scanStartInd >= 6, i.e. at least 2h + 7 points.
+  static constexpr std::size_t kMinRingPoints = 2 * kCurvatureHalfWindow + 7;
   void cull_sector(std::size_t sp, std::size_t ep, RingScratch& scratch, FeatureSet& out);
   void suppress_neighbours(std::size_t index);
   bool edge_ok(std::size_t i) const;
@@ -73,6 +86,7 @@ class FeatureExtractor {
   std::vector<std::uint8_t> picked_;
   std::vector<std::int8_t> kind_;  // A-LOAM cloudLabel: 2 sharp, 1 less sharp, -1 flat, 0 other
   std::vector<std::uint32_t> next_slot_;     // per ring, while grouping
+  std::size_t split_ = 0;                    // rings [0, split_) here, the rest on the helper
   RingScratch here_, helper_scratch_;
   FeatureSet helper_part_;  // the helper's rings, appended to the caller's
 };

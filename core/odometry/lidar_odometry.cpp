@@ -52,7 +52,12 @@ void LidarOdometry::estimate(const Scan& scan, std::span<const std::uint32_t> la
     frame_to_frame_.hold(kOdometryEmptyScan, scan_end_stamp_ns, out);
   } else {
     const auto features_start = Clock::now();
-    extractor_.extract(kept_, scan.sequence, features_);
+    // Registration matches sharp edges and flat planes only: the less-flat planes (the next
+    // scan's reference and mapping's input) are made in finish(), after the pose, unless the
+    // test for too few features needs them (edges alone too few: never on a real scan).
+    extractor_.extract_all_but_planes(kept_, scan.sequence, features_);
+    planes_pending_ = features_.edges.size() >= config_.odometry.min_features;
+    if (!planes_pending_) extractor_.extract_planes(features_);
     out.timings.features_ms = elapsed_ms(features_start);
     registered_ = frame_to_frame_.register_scan(features_, scan_end_stamp_ns, out);
   }
@@ -61,9 +66,16 @@ void LidarOdometry::estimate(const Scan& scan, std::span<const std::uint32_t> la
 }
 
 void LidarOdometry::finish(OdometryOutput& out) {
-  if (!registered_) return;
-  registered_ = false;
-  frame_to_frame_.update_reference(features_, out);
+  const auto start = Clock::now();
+  if (planes_pending_) {
+    planes_pending_ = false;
+    extractor_.extract_planes(features_);
+  }
+  if (registered_) {
+    registered_ = false;
+    frame_to_frame_.update_reference(features_, out);
+  }
+  out.timings.reference_ms = elapsed_ms(start);
   out.timings.total_ms += out.timings.reference_ms;
 }
 

@@ -43,11 +43,12 @@ class LidarOdometry {
   void estimate(const Scan& scan, std::span<const std::uint32_t> labels, preprocess::LabelKind kind,
                 OdometryOutput& out);
   /// What the pose does not wait for (so that a real-time caller publishes first): the scan's
-  /// features re-projected to its end into out.features (mapping's input) and indexed as the
-  /// next scan's reference. Nothing to do for a held scan.
+  /// less-flat planes, then its features re-projected to its end into out.features (mapping's
+  /// input) and indexed as the next scan's reference (not for a held scan).
   void finish(OdometryOutput& out);
 
-  /// The features of the last processed scan, before deskew (for inspection and benchmarks).
+  /// The features of the last processed scan, before deskew (for inspection and benchmarks;
+  /// its planes only once finish() has run).
   const features::FeatureSet& raw_features() const { return features_; }
   /// Totals of the status bits since construction.
   const OdometryCounters& counters() const { return counters_; }
@@ -61,6 +62,7 @@ class LidarOdometry {
   std::vector<preprocess::LabelledPoint> kept_;
   features::FeatureSet features_;
   bool registered_ = false;  // estimate() registered features_: finish() makes them the reference
+  bool planes_pending_ = false;  // features_ still lacks its planes: finish() adds them
   OdometryCounters counters_;
 };
 

@@ -186,19 +186,21 @@ void Pipeline::odometry_loop() {
   bool mapping_dropped = false;  // the last hand-over dropped a scan: flags the next pose
   for (std::uint64_t index = 0; input_.pop_wait(input); ++index) {
     odometry_step(input, index, to_mapping, result);
-    describe(index, to_mapping, result);
     if (lockstep && config_.mapping_enabled) {
       // Replays: the pose uses exactly the correction of scan index - 1, so mapping composes it
       // when it has finished that scan, and odometry goes on with the next scans meanwhile.
       odometry_.finish(to_mapping.odometry);
+      describe(index, to_mapping, result);
       pending_results_.push_wait(result);
       to_mapping_.push_wait(to_mapping);
     } else if (lockstep) {
       odometry_.finish(to_mapping.odometry);
+      describe(index, to_mapping, result);
       compose(to_mapping, false, result);
       results_.push_wait(result);
     } else {
       // Real time: the pose goes out first; the next scan's reference and mapping's input after.
+      describe(index, to_mapping, result);
       compose(to_mapping, mapping_dropped, result);
       results_.try_push(result);
       odometry_.finish(to_mapping.odometry);
@@ -216,7 +218,7 @@ void Pipeline::odometry_loop() {
 void Pipeline::describe(std::uint64_t index, const mapping::MappingInput& scan, ScanResult& result) {
   const odometry::OdometryOutput& odometry = scan.odometry;
   const bool held = (odometry.status & odometry::kOdometryHeld) != 0;
-  const features::FeatureSet& features = odometry_.raw_features();  // finish() may not have run
+  const features::FeatureSet& features = odometry_.raw_features();  // planes: only after finish()
   result.index = index;
   result.odometry_status = odometry.status;
   result.odometry_timings = odometry.timings;

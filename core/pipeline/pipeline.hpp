@@ -81,7 +81,7 @@ struct ScanResult {
   odometry::CorrespondenceCounts odometry_correspondences;
   preprocess::FilterCounters filter;
   std::uint32_t edges = 0;             ///< less-sharp edges handed to mapping
-  std::uint32_t planes = 0;            ///< less-flat planes handed to mapping
+  std::uint32_t planes = 0;            ///< less-flat planes handed to mapping (0 in real time: made after the pose)
 };
 
 struct PipelineStats {
