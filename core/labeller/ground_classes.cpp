@@ -165,7 +165,6 @@ void GroundClassifier::classify(const range_image::RangeImage& image, std::span<
     const int rg = window(rough_sat_, columns, r0, r1, image.column(i), config_.terrain_half_columns);
     terrain_[i] = g > 0 && static_cast<float>(rg) >= config_.terrain_min_fraction * static_cast<float>(g);
   }
-  find_curbs(image, ground);
   grow_road(image, ground, terrain_);
   for (std::uint32_t i : image.order()) {
     if (!ground[i]) continue;

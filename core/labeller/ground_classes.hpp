@@ -36,13 +36,15 @@ struct GroundClassConfig {
 class GroundClassifier {
  public:
   explicit GroundClassifier(const GroundClassConfig& config = {}) : config_(config) {}
+  /// The curb returns among the ground (they need no roughness, so a caller may find them
+  /// while it computes that); first, then classify() with the same image and ground.
+  void find_curbs(const range_image::RangeImage& image, std::span<const std::uint8_t> ground);
   /// ground_class[i] for points with ground[i] != 0 (others untouched); rough[i] marks ground
   /// returns whose ring roughness is that of foliage.
   void classify(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
                 std::span<const std::uint8_t> rough, std::vector<std::uint16_t>& ground_class);
 
  private:
-  void find_curbs(const range_image::RangeImage& image, std::span<const std::uint8_t> ground);
   void grow_road(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
                  std::span<const std::uint8_t> terrain);
 

@@ -22,7 +22,7 @@ RuleBasedLabeller::RuleBasedLabeller(const LabellerConfig& config)
     : config_(config),
       helper_(config.threads >= 2 ? std::make_unique<parallel::HelperThread>("saloam-label2") : nullptr),
       ground_(config.ground, helper_.get()),
-      clustering_(config.clustering),
+      clustering_(config.clustering, helper_.get()),
       poles_(config.poles),
       ground_classifier_(config.ground_classes) {}
 
@@ -136,11 +136,10 @@ void RuleBasedLabeller::compute_texture() {
   }
 }
 
-// The rest: range-image segments, each named by its shape and texture (mixed ones get a vote
-// per point), and pole-like stacks.
+// The rest: range-image segments (clustered before), each named by its shape and texture
+// (mixed ones get a vote per point), and pole-like stacks.
 void RuleBasedLabeller::name_segments() {
   using namespace semantic;
-  clustering_.cluster(image_, mask_, clusters_);
   extractor_.compute(image_, clusters_, ground_result_.height_m, texture_, features_);
   segment_class_.resize(features_.size());
   segment_mixed_.resize(features_.size());
@@ -196,10 +195,13 @@ void RuleBasedLabeller::label_grouped(const Scan& scan, std::vector<semantic::La
   release_feet();
   timings_.ground_ms = ms_since(t);
 
-  mark_outliers();
-  compute_texture();
-  // The two halves that read the ground split and write disjoint results: the ground's classes
-  // (curbs, road, sidewalk) on the helper, the segments of the rest here.
+  // The ground's classes (curbs, road, sidewalk) on the helper, in two parts around the
+  // clustering, which takes both threads; the rest here. Each part reads the ground split and
+  // writes results of its own.
+  parallel::fork_join(
+      helper_.get(), [&] { mark_outliers(); compute_texture(); },
+      [&] { ground_classifier_.find_curbs(image_, ground_result_.ground); });
+  clustering_.cluster(image_, mask_, clusters_);
   parallel::fork_join(
       helper_.get(), [&] { name_segments(); },
       [&] { ground_classifier_.classify(image_, ground_result_.ground, ground_rough_, ground_class_); });

@@ -6,7 +6,8 @@
 
 namespace saloam::labeller {
 
-RangeClustering::RangeClustering(const ClusteringConfig& config) : config_(config) {
+RangeClustering::RangeClustering(const ClusteringConfig& config, parallel::HelperThread* helper)
+    : config_(config), helper_(helper) {
   if (!(config.min_beta_deg > 0.0F && config.min_beta_deg < 90.0F)) {
     throw std::invalid_argument("clustering: min_beta_deg must be in (0, 90)");
   }
@@ -65,55 +66,83 @@ void RangeClustering::unite(std::uint32_t a, std::uint32_t b) {
   if (a < b) parent_[b] = a; else parent_[a] = b;
 }
 
+void RangeClustering::link_row(const range_image::RangeImage& image, std::span<const std::uint8_t> mask, int r,
+                               int row_end, std::vector<std::pair<std::uint32_t, std::uint32_t>>& crossing) {
+  const auto order = image.order();
+  const int columns = image.columns();
+  const std::uint32_t begin = image.row_begin(r);
+  const std::uint32_t end = image.row_end(r);
+  const std::uint32_t length = end - begin;
+  for (std::uint32_t k = begin; k < end; ++k) {
+    const std::uint32_t i = order[k];
+    if (!mask[i]) continue;
+    const int ci = image.column(i);
+    // Along the ring (circular): the next few returns, while they stay close in azimuth.
+    const std::uint32_t h = order[image.along_ring(r, k, -1)];
+    for (int step = 1; step <= config_.ring_lookahead && static_cast<std::uint32_t>(step) < length; ++step) {
+      const std::uint32_t j = order[image.along_ring(r, k, step)];
+      int gap = static_cast<int>(image.column(j)) - ci;
+      if (gap < 0) gap += columns;
+      if (gap > config_.max_column_gap) break;
+      if (!mask[j]) continue;
+      if (connected(image, i, j) || (step == 1 && mask[h] && h != j && continues(image, h, i, j))) unite(i, j);
+    }
+    // The ring above: the return nearest in azimuth within one column (further rings only
+    // across a ring without returns here).
+    const float ai = image.azimuth(i);
+    for (int up = 1; up <= config_.ring_reach && r + up < image.rows(); ++up) {
+      std::int64_t best = -1;
+      float best_d = 1e9F;
+      for (int dc = -1; dc <= 1; ++dc) {
+        for (std::uint32_t j : image.cell(r + up, image.wrap_column(ci + dc))) {
+          float d = std::fabs(image.azimuth(j) - ai);
+          if (d > std::numbers::pi_v<float>) d = 2.0F * std::numbers::pi_v<float> - d;
+          if (d < best_d) {
+            best_d = d;
+            best = j;
+          }
+        }
+      }
+      if (best < 0) continue;
+      const auto j = static_cast<std::uint32_t>(best);
+      if (mask[j] && connected(image, i, j)) {
+        if (r + up < row_end) unite(i, j);
+        else crossing.emplace_back(i, j);
+      }
+      break;
+    }
+  }
+}
+
+// The rows in two halves, the upper on the helper: each half's links join only its own points,
+// so the two union-finds touch disjoint entries; the links from the lower half into the upper
+// are made after the join. The segments are the connected components whatever the order of the
+// links, and each root is its segment's smallest index (unite()), so the result is one thread's.
 void RangeClustering::cluster(const range_image::RangeImage& image, std::span<const std::uint8_t> mask, Clusters& out) {
   const std::size_t n = image.point_count();
   if (mask.size() != n) throw std::invalid_argument("clustering: mask size differs from the point count");
   parent_.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) parent_[i] = i;
   const auto order = image.order();
-  const int columns = image.columns();
-
-  for (int r = 0; r < image.rows(); ++r) {
-    const std::uint32_t begin = image.row_begin(r);
-    const std::uint32_t end = image.row_end(r);
-    const std::uint32_t length = end - begin;
-    for (std::uint32_t k = begin; k < end; ++k) {
-      const std::uint32_t i = order[k];
-      if (!mask[i]) continue;
-      const int ci = image.column(i);
-      // Along the ring (circular): the next few returns, while they stay close in azimuth.
-      const std::uint32_t h = order[image.along_ring(r, k, -1)];
-      for (int step = 1; step <= config_.ring_lookahead && static_cast<std::uint32_t>(step) < length; ++step) {
-        const std::uint32_t j = order[image.along_ring(r, k, step)];
-        int gap = static_cast<int>(image.column(j)) - ci;
-        if (gap < 0) gap += columns;
-        if (gap > config_.max_column_gap) break;
-        if (!mask[j]) continue;
-        if (connected(image, i, j) || (step == 1 && mask[h] && h != j && continues(image, h, i, j))) unite(i, j);
-      }
-      // The ring above: the return nearest in azimuth within one column (further rings only
-      // across a ring without returns here).
-      const float ai = image.azimuth(i);
-      for (int up = 1; up <= config_.ring_reach && r + up < image.rows(); ++up) {
-        std::int64_t best = -1;
-        float best_d = 1e9F;
-        for (int dc = -1; dc <= 1; ++dc) {
-          for (std::uint32_t j : image.cell(r + up, image.wrap_column(ci + dc))) {
-            float d = std::fabs(image.azimuth(j) - ai);
-            if (d > std::numbers::pi_v<float>) d = 2.0F * std::numbers::pi_v<float> - d;
-            if (d < best_d) {
-              best_d = d;
-              best = j;
-            }
-          }
-        }
-        if (best < 0) continue;
-        const auto j = static_cast<std::uint32_t>(best);
-        if (mask[j] && connected(image, i, j)) unite(i, j);
-        break;
-      }
+  const int rows = image.rows();
+  int split = rows;  // the first row of the upper half: half of the points to cluster below it
+  if (helper_ != nullptr) {
+    std::size_t total = 0;
+    for (std::uint32_t i : order) total += mask[i] != 0;
+    std::size_t below = 0;
+    for (split = 0; split < rows; ++split) {
+      std::size_t in_row = 0;
+      for (std::uint32_t k = image.row_begin(split); k < image.row_end(split); ++k) in_row += mask[order[k]] != 0;
+      if (2 * (below + in_row) > total) break;
+      below += in_row;
     }
   }
+  crossing_.clear();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> none;  // the upper half links nothing across
+  parallel::fork_join(
+      helper_, [&] { for (int r = 0; r < split; ++r) link_row(image, mask, r, split, crossing_); },
+      [&] { for (int r = split; r < rows; ++r) link_row(image, mask, r, rows, none); });
+  for (const auto& [i, j] : crossing_) unite(i, j);
 
   // Dense ids in range-image order of each segment's first point.
   out.segment.assign(n, -1);

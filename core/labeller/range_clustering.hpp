@@ -9,8 +9,10 @@
 
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
+#include "core/parallel/helper_thread.hpp"
 #include "core/range_image/range_image.hpp"
 
 namespace saloam::labeller {
@@ -35,11 +37,16 @@ struct Clusters {
 
 class RangeClustering {
  public:
-  explicit RangeClustering(const ClusteringConfig& config = {});
+  /// With a `helper` (which must outlive this), the upper half of the rows is linked on it.
+  explicit RangeClustering(const ClusteringConfig& config = {}, parallel::HelperThread* helper = nullptr);
   /// Clusters the placed points i with mask[i] != 0.
   void cluster(const range_image::RangeImage& image, std::span<const std::uint8_t> mask, Clusters& out);
 
  private:
+  /// Links the returns of row r to their neighbours along the ring and in the rows above; a
+  /// link into a row at or beyond `row_end` is not made but kept in `crossing`.
+  void link_row(const range_image::RangeImage& image, std::span<const std::uint8_t> mask, int r, int row_end,
+                std::vector<std::pair<std::uint32_t, std::uint32_t>>& crossing);
   bool connected(const range_image::RangeImage& image, std::uint32_t a, std::uint32_t b) const;
   /// b continues the line from h through a, with a comparable step.
   bool continues(const range_image::RangeImage& image, std::uint32_t h, std::uint32_t a, std::uint32_t b) const;
@@ -47,10 +54,12 @@ class RangeClustering {
   void unite(std::uint32_t a, std::uint32_t b);
 
   ClusteringConfig config_;
+  parallel::HelperThread* helper_;
   float tan_beta_ = 0.0F;
   float max_gap2_ = 0.0F;
   float cos_bend_ = 1.0F;
   std::vector<std::uint32_t> parent_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> crossing_;  ///< links from the lower half into the upper
 };
 
 }  // namespace saloam::labeller

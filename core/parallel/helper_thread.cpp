@@ -4,7 +4,7 @@
 
 #include <pthread.h>
 
-#include <cassert>
+#include <stdexcept>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -54,7 +54,9 @@ HelperThread::~HelperThread() {
 void HelperThread::start(void* task, void (*call)(void*)) {
   {
     const std::lock_guard lock(mutex_);
-    assert(task_ == nullptr && "one task at a time: wait() before the next run()");
+    // A second task while one runs (a fork-join nested in another on the same helper) would
+    // overwrite the first: refuse it in every build.
+    if (task_ != nullptr) throw std::logic_error("HelperThread " + name_ + ": a task is already handed over");
     task_ = task;
     call_ = call;
     error_ = nullptr;

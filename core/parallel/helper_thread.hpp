@@ -37,7 +37,7 @@ class HelperThread {
   HelperThread& operator=(const HelperThread&) = delete;
 
   /// Hands `task` to the helper and returns at once; `task` must outlive the matching wait().
-  /// One task at a time: call wait() before the next run().
+  /// One task at a time: call wait() before the next run() (a second one throws std::logic_error).
   template <typename F>
   void run(F& task) {
     start(&task, [](void* f) { (*static_cast<F*>(f))(); });

@@ -55,6 +55,39 @@ TEST(HelperThread, FailuresReachTheCallerAndTheHelperStaysUsable) {
   EXPECT_EQ(value, 7);
 }
 
+TEST(HelperThread, ANestedForkJoinOnTheSameHelperIsRefused) {
+  HelperThread helper("test-nested");
+  std::atomic<bool> release{false};
+  bool refused = false;
+  // The outer task holds the helper; a fork-join inside the caller's half must not hand over a
+  // second task (it would overwrite the first), in release builds as well.
+  fork_join(
+      &helper,
+      [&] {
+        try {
+          fork_join(&helper, [] {}, [] {});
+        } catch (const std::logic_error&) {
+          refused = true;
+        }
+        release = true;
+      },
+      [&] {
+        while (!release) std::this_thread::yield();
+      });
+  EXPECT_TRUE(refused);
+  int value = 0;
+  fork_join(&helper, [] {}, [&] { value = 3; });
+  EXPECT_EQ(value, 3);
+}
+
+TEST(HelperThread, AFastSeriesOfForkJoinsEachRunsBothHalves) {
+  // Within a burst both sides poll instead of sleeping: every task is still run exactly once.
+  HelperThread helper("test-burst");
+  std::vector<int> counts(2, 0);
+  for (int round = 0; round < 20000; ++round) fork_join(&helper, [&] { ++counts[0]; }, [&] { ++counts[1]; });
+  EXPECT_EQ(counts, (std::vector<int>{20000, 20000}));
+}
+
 TEST(HelperThread, ForHalvesCoversTheRangeOnceWithOrWithoutAHelper) {
   HelperThread helper("test-halves");
   for (const std::size_t n : {0UL, 1UL, 2UL, 7UL, 1000UL}) {
