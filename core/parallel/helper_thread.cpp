@@ -3,6 +3,7 @@
 #include "core/parallel/background.hpp"
 
 #include <pthread.h>
+#include <sched.h>
 
 #include <stdexcept>
 
@@ -33,7 +34,24 @@ bool poll(std::chrono::microseconds spin, Until until) {
   }
 }
 
+// The CPUs this process may run on, read once (a unit's CPUAffinity= or taskset sets them).
+const cpu_set_t& process_cpus() {
+  static const cpu_set_t cpus = [] {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) != 0) CPU_ZERO(&set);
+    return set;
+  }();
+  return cpus;
+}
+
 }  // namespace
+
+void HelperThread::release_cpus(pthread_t helper) {
+  steered_ = false;
+  const cpu_set_t& all = process_cpus();
+  if (CPU_COUNT(&all) > 0) pthread_setaffinity_np(helper, sizeof all, &all);
+}
 
 HelperThread::HelperThread(std::string name, bool background)
     : name_(std::move(name)),
@@ -57,8 +75,22 @@ void HelperThread::start(void* task, void (*call)(void*)) {
     // A second task while one runs (a fork-join nested in another on the same helper) would
     // overwrite the first: refuse it in every build.
     if (task_ != nullptr) throw std::logic_error("HelperThread " + name_ + ": a task is already handed over");
+    // A sleeping helper is woken by the kernel on a CPU of its choosing, and where the CPUs
+    // share no cache it may well choose the caller's own: the helper's half then waits for the
+    // caller to block in wait(), and the fork-join runs in series (measured in saloamd at 1x:
+    // the labeller's split stages took 60 % longer than in saloam-label). So the sleeping helper
+    // may wake only on the other CPUs; once it runs, it lifts that limit itself.
+    if (sleeping_ && !steered_) {
+      cpu_set_t others = process_cpus();
+      const int here = sched_getcpu();
+      if (here >= 0 && CPU_ISSET(here, &others)) CPU_CLR(here, &others);
+      if (CPU_COUNT(&others) > 0 && pthread_setaffinity_np(thread_.native_handle(), sizeof others, &others) == 0) {
+        steered_ = true;
+      }
+    }
     task_ = task;
     call_ = call;
+    picked_ = false;
     error_ = nullptr;
     busy_.store(true, std::memory_order_release);
   }
@@ -68,6 +100,9 @@ void HelperThread::start(void* task, void (*call)(void*)) {
 void HelperThread::wait() {
   poll(spin_, [this] { return !busy_.load(std::memory_order_acquire); });
   std::unique_lock lock(mutex_);
+  // The other CPUs are all busy (a pipeline running flat out) and the helper has not started:
+  // let it have this CPU, which the caller now leaves.
+  if (steered_ && !picked_) release_cpus(thread_.native_handle());
   done_.wait(lock, [this] { return task_ == nullptr; });
   if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
 }
@@ -82,7 +117,11 @@ void HelperThread::loop() {
       poll(spin_, [this] { return busy_.load(std::memory_order_acquire); });
       lock.lock();
     }
+    sleeping_ = true;
     wake_.wait(lock, [this] { return task_ != nullptr || stop_; });
+    sleeping_ = false;
+    picked_ = true;
+    if (steered_) release_cpus(pthread_self());
     if (task_ == nullptr) return;  // stop, with nothing pending
     void* const task = task_;
     void (*const call)(void*) = call_;

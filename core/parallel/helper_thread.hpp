@@ -21,6 +21,7 @@
 #include <cstddef>
 #include <exception>
 #include <mutex>
+#include <pthread.h>
 #include <string>
 #include <thread>
 #include <utility>
@@ -53,6 +54,8 @@ class HelperThread {
  private:
   void start(void* task, void (*call)(void*));
   void loop();
+  /// Lets the helper run on every CPU of the process again (mutex_ held).
+  void release_cpus(pthread_t helper);
 
   std::string name_;
   bool background_;
@@ -66,7 +69,10 @@ class HelperThread {
   std::atomic<bool> busy_{false};
   std::exception_ptr error_;
   bool stop_ = false;
-  std::thread thread_;  // last: started once the members above exist
+  bool sleeping_ = false;  // guarded by mutex_: the helper waits on wake_ (not polling)
+  bool steered_ = false;   // guarded by mutex_: start() kept the sleeping helper off the caller's CPU
+  bool picked_ = false;    // guarded by mutex_: the helper has taken the pending task
+  std::thread thread_;     // last: started once the members above exist
 };
 
 /// Runs `on_helper` on `helper` and `here` on the calling thread, and returns when both are
