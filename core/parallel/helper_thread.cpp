@@ -5,6 +5,7 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <atomic>
 #include <stdexcept>
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -34,6 +35,8 @@ bool poll(std::chrono::microseconds spin, Until until) {
   }
 }
 
+std::atomic<bool> wake_elsewhere{false};
+
 // The CPUs this process may run on, read once (a unit's CPUAffinity= or taskset sets them).
 const cpu_set_t& process_cpus() {
   static const cpu_set_t cpus = [] {
@@ -46,6 +49,9 @@ const cpu_set_t& process_cpus() {
 }
 
 }  // namespace
+
+void set_wake_helpers_elsewhere(bool enabled) { wake_elsewhere.store(enabled, std::memory_order_relaxed); }
+bool wake_helpers_elsewhere() { return wake_elsewhere.load(std::memory_order_relaxed); }
 
 void HelperThread::release_cpus(pthread_t helper) {
   steered_ = false;
@@ -79,8 +85,9 @@ void HelperThread::start(void* task, void (*call)(void*)) {
     // share no cache it may well choose the caller's own: the helper's half then waits for the
     // caller to block in wait(), and the fork-join runs in series (measured in saloamd at 1x:
     // the labeller's split stages took 60 % longer than in saloam-label). So the sleeping helper
-    // may wake only on the other CPUs; once it runs, it lifts that limit itself.
-    if (sleeping_ && !steered_) {
+    // may wake only on the other CPUs; once it runs, it lifts that limit itself. Only when
+    // switched on (set_wake_helpers_elsewhere): flat out, it costs more than it gains.
+    if (sleeping_ && !steered_ && wake_helpers_elsewhere()) {
       cpu_set_t others = process_cpus();
       const int here = sched_getcpu();
       if (here >= 0 && CPU_ISSET(here, &others)) CPU_CLR(here, &others);

@@ -75,6 +75,14 @@ class HelperThread {
   std::thread thread_;     // last: started once the members above exist
 };
 
+/// Process-wide, off by default: a sleeping helper handed a task is woken off the caller's CPU
+/// (see HelperThread::start). It shortens a stage when the other CPU is mostly idle (saloamd in
+/// real time: the labeller's split stages ran 60 % longer without it), and costs throughput
+/// when every CPU is busy (an offline run flat out: the helper then waits for a busy CPU while
+/// the caller's sits idle). Set once, before the stages run.
+void set_wake_helpers_elsewhere(bool enabled);
+bool wake_helpers_elsewhere();
+
 /// Runs `on_helper` on `helper` and `here` on the calling thread, and returns when both are
 /// done (rethrowing the first failure, the caller's own first). Without a helper (nullptr) it
 /// runs `here`, then `on_helper`, on the calling thread.

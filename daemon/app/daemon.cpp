@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "core/parallel/background.hpp"
+#include "core/parallel/helper_thread.hpp"
 #include "daemon/app/builtin_calibration.hpp"
 #include "daemon/app/clock.hpp"
 #include "daemon/app/map_export.hpp"
@@ -104,6 +105,9 @@ Daemon::Daemon(settings::DaemonConfig config)
   }
   if (c.can_enabled) can_ = std::make_unique<can::CanPublisher>(c.can);
 
+  // In real time the other CPU is mostly idle when a stage splits its work: wake its helper
+  // there. Lossless (a replay at --rate max) every CPU is busy and the kernel's choice is better.
+  parallel::set_wake_helpers_elsewhere(!mode_.lossless);
   pipeline_ = std::make_unique<pipeline::Pipeline>(pipeline_config(c, mode_));  // names its threads
 
   ReceiverConfig receiver;
