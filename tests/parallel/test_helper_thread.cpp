@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sched.h>
+
 #include <atomic>
 #include <stdexcept>
 #include <thread>
@@ -86,6 +88,40 @@ TEST(HelperThread, AFastSeriesOfForkJoinsEachRunsBothHalves) {
   std::vector<int> counts(2, 0);
   for (int round = 0; round < 20000; ++round) fork_join(&helper, [&] { ++counts[0]; }, [&] { ++counts[1]; });
   EXPECT_EQ(counts, (std::vector<int>{20000, 20000}));
+}
+
+TEST(HelperThread, WokenOffTheCallersCpuItStillRunsEveryTaskOnce) {
+  set_wake_helpers_elsewhere(true);
+  std::vector<int> counts(2, 0);
+  int elsewhere = 0;
+  {
+    HelperThread helper("test-steer");
+    for (int round = 0; round < 200; ++round) {
+      std::this_thread::sleep_for(HelperThread::kSpin * 3);  // the helper falls asleep: the steered wake-up
+      int here_cpu = -1, helper_cpu = -1;
+      fork_join(
+          &helper,
+          [&] {
+            ++counts[0];
+            here_cpu = sched_getcpu();
+          },
+          [&] {
+            ++counts[1];
+            helper_cpu = sched_getcpu();
+          });
+      elsewhere += here_cpu != helper_cpu;
+    }
+  }
+  set_wake_helpers_elsewhere(false);
+  EXPECT_EQ(counts, (std::vector<int>{200, 200}));
+  cpu_set_t cpus;
+  CPU_ZERO(&cpus);
+  ASSERT_EQ(sched_getaffinity(0, sizeof cpus, &cpus), 0);
+  // With two CPUs or more the helper ran on another CPU than the caller (not always: when the
+  // others are busy, the caller lets it have its own).
+  if (CPU_COUNT(&cpus) >= 2) {
+    EXPECT_GT(elsewhere, 0);
+  }
 }
 
 TEST(HelperThread, ForHalvesCoversTheRangeOnceWithOrWithoutAHelper) {
