@@ -62,7 +62,8 @@ void HelperThread::release_cpus(pthread_t helper) {
 HelperThread::HelperThread(std::string name, bool background)
     : name_(std::move(name)),
       background_(background),
-      spin_(background ? std::chrono::microseconds{0} : kSpin),
+      // Polling on one CPU would only keep the other side from running.
+      spin_(background || CPU_COUNT(&process_cpus()) < 2 ? std::chrono::microseconds{0} : kSpin),
       thread_([this] { loop(); }) {}
 
 HelperThread::~HelperThread() {
