@@ -43,6 +43,7 @@ void FeatureExtractor::extract_all_but_planes(std::span<const preprocess::Labell
   out.mode = config_.mode;
   const std::size_t n = points.size();
   ring_begin_.assign(1, 0);  // no rings until grouped: extract_planes() then adds nothing
+  split_ = 0;
   if (n == 0) return;
 
   // Group by ring, keeping each ring's order (a stable counting sort): a decoder interleaves
@@ -83,10 +84,10 @@ void FeatureExtractor::extract_planes(FeatureSet& out) {
   out.planes.clear();
   const std::size_t rings = ring_begin_.size() - 1;
   parallel::fork_join(
-      helper_, [&] { planes_of_rings(0, std::min(split_, rings), here_, out); },
+      helper_, [&] { planes_of_rings(0, split_, here_, out); },
       [&] {
         helper_part_.planes.clear();
-        planes_of_rings(std::min(split_, rings), rings, helper_scratch_, helper_part_);
+        planes_of_rings(split_, rings, helper_scratch_, helper_part_);
       });
   append(helper_part_.planes, out.planes);
 }

@@ -186,18 +186,18 @@ void Pipeline::odometry_loop() {
   bool mapping_dropped = false;  // the last hand-over dropped a scan: flags the next pose
   for (std::uint64_t index = 0; input_.pop_wait(input); ++index) {
     odometry_step(input, index, to_mapping, result);
-    if (lockstep && config_.mapping_enabled) {
-      // Replays: the pose uses exactly the correction of scan index - 1, so mapping composes it
-      // when it has finished that scan, and odometry goes on with the next scans meanwhile.
+    if (lockstep) {
       odometry_.finish(to_mapping.odometry);
       describe(index, to_mapping, result);
-      pending_results_.push_wait(result);
-      to_mapping_.push_wait(to_mapping);
-    } else if (lockstep) {
-      odometry_.finish(to_mapping.odometry);
-      describe(index, to_mapping, result);
-      compose(to_mapping, false, result);
-      results_.push_wait(result);
+      if (config_.mapping_enabled) {
+        // Replays: the pose uses exactly the correction of scan index - 1, so mapping composes
+        // it when it has finished that scan, and odometry goes on with the next scans meanwhile.
+        pending_results_.push_wait(result);
+        to_mapping_.push_wait(to_mapping);
+      } else {
+        compose(to_mapping, false, result);
+        results_.push_wait(result);
+      }
     } else {
       // Real time: the pose goes out first; the next scan's reference and mapping's input after.
       describe(index, to_mapping, result);
@@ -282,8 +282,7 @@ void Pipeline::mapping_loop() {
     }
     mapping_step(input, out);
     mapping_cpu_s_.store(thread_cpu_s(), std::memory_order_relaxed);
-    mapped_.fetch_add(1, std::memory_order_acq_rel);
-    mapped_.notify_all();
+    mapped_.fetch_add(1, std::memory_order_relaxed);  // a count for the status; nobody waits on it
     mapping_reports_.try_push(out);
   }
   mapping_reports_.close();
