@@ -190,8 +190,14 @@ odometry:
     rounds: 2
     # Ceres iterations per round. Range: 1 to 100. Default: 4.
     iterations_per_round: 4
-    # Rounds of the first solve (no velocity yet). Range: 1 to 50. Default: 4.
+    # Rounds the first solve (no velocity yet) runs at least. Range: 1 to 50. Default: 4.
     rounds_without_velocity: 4
+    # Rounds the first solve runs at most, while a round still moves the estimate. Range: 1 to
+    # 1000. Default: 100.
+    max_rounds_without_velocity: 100
+    # The first solve has converged when a round moves the estimate by less (translation plus
+    # rotation at 10 m), m. Range: 1e-06 to 1. Default: 0.01.
+    converged_step_m: 0.01
     # Flag the pose when fewer correspondences are found. Range: 0 to 100000. Default: 10.
     warn_below_correspondences: 10
     # A scan with fewer features is not used: the pose holds. Range: 1 to 100000. Default: 10.

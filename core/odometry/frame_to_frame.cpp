@@ -20,6 +20,14 @@ double elapsed_ms(Clock::time_point since) {
 
 Eigen::Vector3d position(const features::FeaturePoint& p) { return {p.x_m, p.y_m, p.z_m}; }
 
+// How far a round moved the estimate: the translation's change plus the arc the rotation's
+// change sweeps at 10 m, about the range of the features that pin it.
+double step_m(const Eigen::Isometry3d& before, const Eigen::Isometry3d& after) {
+  constexpr double kLeverM = 10.0;
+  const Eigen::Isometry3d change = before.inverse() * after;
+  return change.translation().norm() + kLeverM * Eigen::AngleAxisd(change.rotation()).angle();
+}
+
 }  // namespace
 
 FrameToFrame::FrameToFrame(OdometryConfig config, parallel::HelperThread* helper)
@@ -159,8 +167,10 @@ void FrameToFrame::search(const features::FeatureSet& query, bool per_point_time
 
 void FrameToFrame::associate_and_solve(const features::FeatureSet& query, bool per_point_time, OdometryOutput& out) {
   const Eigen::Isometry3d initial_guess = motion();
-  const std::uint32_t rounds = has_velocity_ ? config_.rounds : std::max(config_.rounds, config_.rounds_without_velocity);
-  for (std::uint32_t round = 0; round < rounds; ++round) {
+  const std::uint32_t min_rounds =
+      has_velocity_ ? config_.rounds : std::max(config_.rounds, config_.rounds_without_velocity);
+  const std::uint32_t max_rounds = has_velocity_ ? min_rounds : std::max(min_rounds, config_.max_rounds_without_velocity);
+  for (std::uint32_t round = 0; round < max_rounds; ++round) {
     const auto association_start = Clock::now();
     ceres::Problem::Options problem_options;
     problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -206,6 +216,7 @@ void FrameToFrame::associate_and_solve(const features::FeatureSet& query, bool p
     }
     if (counts.total() < config_.warn_below_correspondences) out.status |= kOdometryFewCorrespondences;
 
+    const Eigen::Isometry3d before_round = motion();
     const auto solve_start = Clock::now();
     const ceres::Solver::Options options =
         residuals::quiet_deterministic_options(ceres::DENSE_QR, config_.iterations_per_round);
@@ -218,12 +229,15 @@ void FrameToFrame::associate_and_solve(const features::FeatureSet& query, bool p
       return;
     }
 
-    if (round + 1 == rounds) {
+    const bool last_round = round + 1 == max_rounds ||
+                            (round + 1 >= min_rounds && step_m(before_round, motion()) < config_.converged_step_m);
+    if (last_round) {
       const auto degeneracy_start = Clock::now();
       const auto information = scaled_information(problem, motion_.q(), motion_.t(), config_.degeneracy.rotation_lever_m);
       out.degeneracy = analyse_degeneracy(information, config_.degeneracy);
       if (out.degeneracy.axes != 0) out.status |= kOdometryDegenerate;
       out.timings.degeneracy_ms = elapsed_ms(degeneracy_start);
+      return;
     }
   }
 }

@@ -40,9 +40,18 @@ struct OdometryConfig {
   double huber_m = 0.1;                   ///< Huber loss scale (A-LOAM), m
   std::uint32_t rounds = 2;               ///< association + solve rounds (A-LOAM)
   std::uint32_t iterations_per_round = 4; ///< Ceres iterations per round (A-LOAM)
-  /// Rounds of the first solve, whose initial guess (identity) can be a metre off since no
-  /// velocity is known yet [ours].
+  /// The first solve, when no velocity is known yet, starts from the identity: started at
+  /// speed (a restart on the highway), that is metres off. It runs at least this many rounds
+  /// [ours]...
   std::uint32_t rounds_without_velocity = 4;
+  /// ... and goes on, up to this many, while a round still moves the estimate by more than
+  /// converged_step_m [ours]. Along a weakly constrained direction (x on a highway in geometric
+  /// mode) each round gains only a few centimetres; stopping after 4 left the estimate 2.3 m
+  /// behind a 2.5 m motion, and the velocity learnt from it kept every later scan behind too.
+  std::uint32_t max_rounds_without_velocity = 100;
+  /// A round moved the estimate by less than this (translation plus the rotation's arc at
+  /// 10 m): the first solve has converged, m.
+  double converged_step_m = 0.01;
   std::uint32_t warn_below_correspondences = 10;  ///< status flag below this many (A-LOAM)
   /// A scan with fewer sharp + flat points, or fewer less-sharp + less-flat ones, is not used:
   /// the pose holds.

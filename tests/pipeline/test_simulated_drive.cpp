@@ -1,7 +1,8 @@
 // A short simulated drive (saloam-sim's default urban scene with traffic, 3 s) through
 // saloam-run: the trajectory error stays under the recorded bounds in semantic mode (ground-truth
 // labels from the label sidecar) and geometric mode, ghosts of moving traffic are counted against
-// the sidecar's truth, runs are deterministic, and a sidecar that does not fit is refused.
+// the sidecar's truth, both modes start at highway speed, runs are deterministic, and a sidecar
+// that does not fit is refused.
 
 #include <gtest/gtest.h>
 
@@ -43,11 +44,12 @@ class SimulatedDrive : public ::testing::Test {
   }
   static void TearDownTestSuite() { std::filesystem::remove_all(dir_); }
 
-  // Runs saloam-run on the capture; returns its output folder.
-  static std::filesystem::path run_pipeline(const std::string& name, const std::string& options, Command* out = nullptr) {
+  // Runs saloam-run on the capture `drive`.pcap; returns its output folder.
+  static std::filesystem::path run_pipeline(const std::string& name, const std::string& options, Command* out = nullptr,
+                                            const std::string& drive = "drive") {
     const std::filesystem::path result = dir_ / name;
     const std::string calib = (env_source() / "config/calibration/hdl64e_s2_nominal.yaml").string();
-    const Command c = run(test::bin_file("saloam-run").string() + " --pcap " + (dir_ / "drive.pcap").string() +
+    const Command c = run(test::bin_file("saloam-run").string() + " --pcap " + (dir_ / (drive + ".pcap")).string() +
                           " --calib " + calib + " --model hdl64e-s2 --quiet --out " + result.string() + " " + options);
     if (out) *out = c;
     EXPECT_EQ(c.status, 0) << c.output;
@@ -55,8 +57,8 @@ class SimulatedDrive : public ::testing::Test {
   }
   static std::filesystem::path env_source() { return test::env_path("SALOAM_SOURCE_DIR"); }
 
-  static eval::Evaluation evaluate(const std::filesystem::path& run_dir) {
-    const auto ref = trajectory::read_tum(dir_ / "drive.gt_tum.txt");
+  static eval::Evaluation evaluate(const std::filesystem::path& run_dir, const std::string& drive = "drive") {
+    const auto ref = trajectory::read_tum(dir_ / (drive + ".gt_tum.txt"));
     const auto est = trajectory::read_tum(run_dir / "poses.tum");
     eval::EvaluationConfig config;
     config.association_method = eval::AssociationMethod::kTime;
@@ -99,6 +101,26 @@ TEST_F(SimulatedDrive, GeometricModeStaysUnderItsBoundAndFilter2RemovesGhosts) {
   std::printf("ghost points: %zu with dynamic filter 2, %zu without\n", ghosts, ghosts_unfiltered);
   EXPECT_GT(ghosts_unfiltered, 1000U);
   EXPECT_LT(ghosts, ghosts_unfiltered);
+}
+
+// The highway drive starts at 25 m/s (2.5 m a scan): the daemon restarted on the move. The first
+// solve has no velocity to start from; in geometric mode, where little pins the motion along the
+// road, four rounds left it 2.3 m short, and the velocity learnt from it kept the next twenty
+// scans behind (23 m). It now runs until a round no longer moves the estimate.
+TEST_F(SimulatedDrive, BothModesStartAtSpeedOnTheHighway) {
+  const Command sim = run(test::bin_file("saloam-sim").string() + " -o " + (dir_ / "highway.pcap").string() +
+                          " --scene highway --path highway --duration 2 --traffic 0 --quiet");
+  ASSERT_EQ(sim.status, 0) << sim.output;
+  for (const std::string mode : {"geometric", "semantic"}) {
+    const std::string labels = mode == "semantic" ? " --labels " + (dir_ / "highway.labels").string() : "";
+    const auto out = run_pipeline("highway_" + mode, "--mode " + mode + " --map-format none" + labels, nullptr, "highway");
+    const eval::Evaluation e = evaluate(out, "highway");
+    std::printf("%s, highway from 25 m/s: APE %.3f m rmse, %.3f m max over %zu poses\n", mode.c_str(),
+                e.ape.translation_m.rmse, e.ape.translation_m.max, e.association.ref.size());
+    EXPECT_GE(e.association.ref.size(), 18U);
+    // Recorded: geometric 0.08 m max (18 m before), semantic 0.02 m.
+    EXPECT_LT(e.ape.translation_m.max, 0.3) << mode;
+  }
 }
 
 TEST_F(SimulatedDrive, TwoRunsGiveTheSamePoses) {
