@@ -158,6 +158,48 @@ void RuleBasedLabeller::name_segments() {
   poles_.detect(image_, clusters_, ground_result_.height_m, pole_stacks_);
 }
 
+// Walls that may be a vehicle's side (shape as the classifier's vehicles, but thin) become
+// vehicles when the returns just below their foot, column by column, are road. Runs once the
+// ground's classes are known.
+void RuleBasedLabeller::find_vehicles_on_the_road() {
+  using namespace semantic;
+  const RoadVehicleConfig& c = config_.road_vehicles;
+  const ClassifierConfig& k = config_.classifier;
+  if (!c.enabled) return;
+  const std::size_t segments = features_.size();
+  vehicle_side_.assign(segments, 0);
+  bool any = false;
+  for (std::size_t s = 0; s < segments; ++s) {
+    const SegmentFeatures& f = features_[s];
+    const bool wall = segment_class_[s] == kBuilding || segment_class_[s] == kFence;
+    vehicle_side_[s] = wall && !segment_mixed_[s] && f.height_min_m < k.vehicle_max_foot_m &&
+                       f.rough_fraction < k.vehicle_max_rough_fraction && f.length_m > k.car_min_length_m &&
+                       f.length_m < k.truck_max_length_m && f.height_max_m > k.car_min_top_m &&
+                       f.height_max_m < k.truck_max_top_m;
+    any = any || vehicle_side_[s];
+  }
+  if (!any) return;
+  ground_votes_.assign(segments, 0);
+  road_votes_.assign(segments, 0);
+  for (int r = 1; r < image_.rows(); ++r) {
+    for (std::uint32_t i : image_.row_points(r)) {
+      const std::int32_t s = clusters_.segment[i];
+      if (s < 0 || !vehicle_side_[static_cast<std::size_t>(s)]) continue;
+      const auto below = image_.cell(r - 1, image_.column(i));
+      if (below.empty() || !ground_result_.ground[below.front()]) continue;  // not the foot, or hidden
+      ++ground_votes_[static_cast<std::size_t>(s)];
+      if (ground_class_[below.front()] == kRoad) ++road_votes_[static_cast<std::size_t>(s)];
+    }
+  }
+  for (std::size_t s = 0; s < segments; ++s) {
+    if (!vehicle_side_[s] || ground_votes_[s] < static_cast<std::uint32_t>(c.min_ground_votes) ||
+        static_cast<float>(road_votes_[s]) < c.min_road_fraction * static_cast<float>(ground_votes_[s])) {
+      continue;
+    }
+    segment_class_[s] = features_[s].height_max_m > k.car_max_top_m ? kTruck : kCar;
+  }
+}
+
 // Every stage walks the range image ring by ring and reads each return through its index: in
 // the decoder's order a ring's returns are one firing (64 points) apart, and so are their
 // coordinates in memory. The image therefore holds the points grouped by ring (a stable
@@ -205,6 +247,7 @@ void RuleBasedLabeller::label_grouped(const Scan& scan, std::vector<semantic::La
   parallel::fork_join(
       helper_.get(), [&] { name_segments(); },
       [&] { ground_classifier_.classify(image_, ground_result_.ground, ground_rough_, ground_class_); });
+  find_vehicles_on_the_road();
   timings_.segments_ms = ms_since(t);
 
   const std::size_t n = image_.point_count();

@@ -40,6 +40,16 @@ struct FootConfig {
   int rings = 1;                ///< how many rings above must stand on it
 };
 
+/// A wall no taller than a truck whose foot stands on the road is a vehicle's side: a truck or a
+/// van seen side-on from the next lane shows no end, so it is as thin as a wall, and as smooth
+/// (on the highway the rules had called 69 % of the moving trucks' points building, and the
+/// map kept them). Buildings stand behind a sidewalk or off the road.
+struct RoadVehicleConfig {
+  bool enabled = true;
+  float min_road_fraction = 0.8F;  ///< of the ground returns just below the segment's foot
+  int min_ground_votes = 5;        ///< columns where the return below the foot is ground
+};
+
 /// Texture thresholds grow with range: the chord spans more surface and the noise grows.
 struct TextureConfig {
   float smooth_max_m = 0.012F;           ///< ring roughness below this (+ per metre): smooth surface
@@ -66,6 +76,7 @@ struct LabellerConfig {
   range_image::RangeImageConfig range_image;
   ground::GroundConfig ground;
   FootConfig feet;
+  RoadVehicleConfig road_vehicles;
   OutlierConfig outliers;
   RoughnessConfig roughness;
   TextureConfig texture;
@@ -113,6 +124,7 @@ class RuleBasedLabeller {
   void release_feet();
   void compute_texture();
   void name_segments();
+  void find_vehicles_on_the_road();
 
   LabellerConfig config_;
   std::unique_ptr<parallel::HelperThread> helper_;  // threads >= 2
@@ -134,6 +146,9 @@ class RuleBasedLabeller {
   std::vector<std::uint8_t> texture_;
   std::vector<std::uint16_t> segment_class_;
   std::vector<std::uint8_t> segment_mixed_;
+  std::vector<std::uint8_t> vehicle_side_;       // per segment: a wall that may be a vehicle's side
+  std::vector<std::uint32_t> ground_votes_;      // per segment: returns below its foot that are ground ...
+  std::vector<std::uint32_t> road_votes_;        // ... and road
   TextureVote vote_;
   PoleDetector poles_;
   PoleStacks pole_stacks_;

@@ -312,6 +312,46 @@ TEST(Labeller, SidewalkBehindACurbIsNotRoad) {
   EXPECT_GT(static_cast<double>(walk_right) / walk, 0.90);
 }
 
+// A box truck alongside in the next lane shows only its side: as thin and smooth as a wall. On
+// the road it is a vehicle (without the rule: building); the same wall behind a curb is a building.
+TEST(Labeller, AVehicleSideOnTheRoadIsAVehicleAWallBehindTheCurbIsNot) {
+  const auto majority_on = [](const test::SyntheticScene& scene, int box, const labeller::LabellerConfig& config) {
+    const Scan scan = test::render(scene);
+    labeller::RuleBasedLabeller labeller(config);
+    std::vector<semantic::LabelWord> labels;
+    labeller.label(scan, labels);
+    std::map<std::uint16_t, int> hist;
+    for (std::size_t i = 0; i < scan.points.size(); ++i) {
+      if (test::box_of(scene, scan.points[i]) == box) ++hist[semantic::semantic_id(labels[i])];
+    }
+    std::uint16_t best = 0;
+    int n = -1;
+    for (const auto& [id, c] : hist) {
+      if (c > n) {
+        n = c;
+        best = id;
+      }
+    }
+    return best;
+  };
+  test::SyntheticScene road;
+  road.noise_m = 0.005F;
+  const float g = road.ground_z_m;
+  road.boxes.push_back({{-4.0F, -6.45F, g + 0.55F}, {4.0F, -4.0F, g + 3.3F}});  // 8 m box body above its wheels
+  const labeller::LabellerConfig rules;
+  // The beams reach only 2 m up its side (the top beam is 2 deg up): a car's height, so a car.
+  EXPECT_EQ(majority_on(road, 0, rules), semantic::kCar);
+  labeller::LabellerConfig without = rules;
+  without.road_vehicles.enabled = false;
+  EXPECT_EQ(majority_on(road, 0, without), semantic::kBuilding);
+
+  test::SyntheticScene street;
+  street.noise_m = 0.005F;
+  street.boxes.push_back({{-40.0F, -9.0F, g}, {40.0F, -4.0F, g + 0.12F}});      // curb and a 5 m sidewalk
+  street.boxes.push_back({{-4.0F, -11.45F, g}, {4.0F, -9.0F, g + 3.3F}});      // a shed behind it
+  EXPECT_EQ(majority_on(street, 1, rules), semantic::kBuilding);
+}
+
 TEST(LabelMetrics, PatchworkProtocolAndIoU) {
   using namespace semantic;
   // truth:     road road road veg  veg  car  car  unl  bld  bld
