@@ -229,6 +229,19 @@ TEST(SegmentFeatures, LinePlaneAndBlob) {
   EXPECT_FLOAT_EQ(b.smooth_fraction, 1.0F);
 }
 
+// The class most points got (the smallest id on a tie).
+std::uint16_t majority(const std::map<std::uint16_t, int>& histogram) {
+  std::uint16_t best = 0;
+  int n = -1;
+  for (const auto& [id, count] : histogram) {
+    if (count > n) {
+      n = count;
+      best = id;
+    }
+  }
+  return best;
+}
+
 TEST(Labeller, SyntheticStreetObjects) {
   test::SyntheticScene scene;
   scene.noise_m = 0.005F;
@@ -253,17 +266,6 @@ TEST(Labeller, SyntheticStreetObjects) {
       ground_right += semantic::is_ground(id);
     }
   }
-  const auto majority = [](const std::map<std::uint16_t, int>& h) {
-    std::uint16_t best = 0;
-    int n = -1;
-    for (const auto& [id, c] : h) {
-      if (c > n) {
-        n = c;
-        best = id;
-      }
-    }
-    return best;
-  };
   EXPECT_EQ(majority(hist[0]), semantic::kCar);
   EXPECT_EQ(majority(hist[1]), semantic::kPole);
   EXPECT_EQ(majority(hist[2]), semantic::kBuilding);
@@ -324,15 +326,7 @@ TEST(Labeller, AVehicleSideOnTheRoadIsAVehicleAWallBehindTheCurbIsNot) {
     for (std::size_t i = 0; i < scan.points.size(); ++i) {
       if (test::box_of(scene, scan.points[i]) == box) ++hist[semantic::semantic_id(labels[i])];
     }
-    std::uint16_t best = 0;
-    int n = -1;
-    for (const auto& [id, c] : hist) {
-      if (c > n) {
-        n = c;
-        best = id;
-      }
-    }
-    return best;
+    return majority(hist);
   };
   test::SyntheticScene road;
   road.noise_m = 0.005F;

@@ -118,7 +118,7 @@ TEST_F(SimulatedDrive, BothModesStartAtSpeedOnTheHighway) {
     std::printf("%s, highway from 25 m/s: APE %.3f m rmse, %.3f m max over %zu poses\n", mode.c_str(),
                 e.ape.translation_m.rmse, e.ape.translation_m.max, e.association.ref.size());
     EXPECT_GE(e.association.ref.size(), 18U);
-    // Recorded: geometric 0.08 m max (18 m before), semantic 0.02 m.
+    // Recorded: geometric 0.087 m max (14 m before), semantic 0.024 m.
     EXPECT_LT(e.ape.translation_m.max, 0.3) << mode;
   }
 }
