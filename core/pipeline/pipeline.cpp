@@ -98,6 +98,11 @@ void Pipeline::finish() {
   if (!finished_.exchange(true)) input_.close();
 }
 
+void Pipeline::stop() {
+  stopping_.store(true, std::memory_order_release);
+  finish();
+}
+
 bool Pipeline::try_pop(ScanResult& out) { return results_.try_pop(out); }
 bool Pipeline::pop(ScanResult& out) { return results_.pop_wait(out); }
 bool Pipeline::try_pop_mapping(mapping::MappingOutput& out) { return mapping_reports_.try_pop(out); }
@@ -126,6 +131,8 @@ PipelineStats Pipeline::stats() const {
   s.mapping_dropped = to_mapping.dropped_oldest + to_mapping.dropped_newest;
   s.mapped = mapped_.load(std::memory_order_relaxed);
   s.results_dropped = results_.counters().dropped_oldest;
+  s.stop_discarded = stop_discarded_.load(std::memory_order_relaxed);
+  s.stop_discarded_mapping = stop_discarded_mapping_.load(std::memory_order_relaxed);
   return s;
 }
 
@@ -185,6 +192,10 @@ void Pipeline::odometry_loop() {
   ScanResult result;
   bool mapping_dropped = false;  // the last hand-over dropped a scan: flags the next pose
   for (std::uint64_t index = 0; input_.pop_wait(input); ++index) {
+    if (stopping_.load(std::memory_order_acquire)) {
+      stop_discarded_.fetch_add(1, std::memory_order_relaxed);
+      continue;  // popped all the same: the producer's buffers come back, nothing waits
+    }
     odometry_step(input, index, to_mapping, result);
     if (lockstep) {
       odometry_.finish(to_mapping.odometry);
@@ -276,7 +287,12 @@ void Pipeline::mapping_loop() {
     }
     if (waited == Channel<mapping::MappingInput>::Waited::kClosed) break;
     if (waited == Channel<mapping::MappingInput>::Waited::kInterrupted) continue;
-    if (composes && pending_results_.pop_wait(result)) {  // pushed before `input`: there
+    const bool pending = composes && pending_results_.pop_wait(result);  // pushed before `input`: there
+    if (stopping_.load(std::memory_order_acquire)) {
+      stop_discarded_mapping_.fetch_add(1, std::memory_order_relaxed);
+      continue;
+    }
+    if (pending) {
       compose(input, false, result);
       results_.push_wait(result);
     }

@@ -92,6 +92,8 @@ struct PipelineStats {
   std::uint64_t mapping_dropped = 0;  ///< scans mapping never saw: its queue was full (real time)
   std::uint64_t mapped = 0;           ///< scans through mapping
   std::uint64_t results_dropped = 0;  ///< results the consumer did not pop in time (real time)
+  std::uint64_t stop_discarded = 0;          ///< queued scans odometry skipped after stop()
+  std::uint64_t stop_discarded_mapping = 0;  ///< queued scans mapping skipped after stop()
   /// CPU time each thread used so far, s (CLOCK_THREAD_CPUTIME_ID, read after every scan): the
   /// throughput bound on free cores, which wall times on a shared machine do not show.
   double odometry_cpu_s = 0.0;
@@ -114,6 +116,10 @@ class Pipeline {
   bool push(ScanInput& input);
   /// No more scans: the threads drain their queues and stop.
   void finish();
+  /// No more scans, and soon (the daemon's SIGTERM): each thread finishes the scan it holds and
+  /// skips what is still queued (counted in stop_discarded*), so that a loaded machine stops
+  /// within a scan's time rather than after every queued one. Then as finish().
+  void stop();
 
   /// Consumer thread: the next result, without waiting; false if none is ready. Lockstep: the
   /// odometry thread waits while the result queue is full, so pop results after each push.
@@ -174,6 +180,9 @@ class Pipeline {
   std::atomic<double> odometry_cpu_s_{0.0};
   std::atomic<double> mapping_cpu_s_{0.0};
   std::atomic<bool> finished_{false};
+  std::atomic<bool> stopping_{false};
+  std::atomic<std::uint64_t> stop_discarded_{0};
+  std::atomic<std::uint64_t> stop_discarded_mapping_{0};
   std::atomic<bool> snapshot_requested_{false};
   std::mutex snapshot_mutex_;  // guards snapshot_ (held only to move it in or out)
   std::optional<std::vector<map::ExportedPoint>> snapshot_;

@@ -163,6 +163,7 @@ int Daemon::run() {
 void Daemon::supervise() {
   const auto period = std::chrono::milliseconds(config_.supervisor.tick_ms);
   std::string reason;
+  bool drain = false;
   for (;;) {
     const char* name = nullptr;
     const auto signal = signals_.wait(period, &name);
@@ -194,10 +195,11 @@ void Daemon::supervise() {
     }
     if (publisher_control_.finished()) {
       reason = "the end of the capture";
+      drain = true;
       break;
     }
   }
-  shutdown(reason);
+  shutdown(reason, drain);
 }
 
 void Daemon::tick(std::int64_t now_ns) {
@@ -401,7 +403,7 @@ void Daemon::log_run_latency() const {
   }
 }
 
-void Daemon::shutdown(const std::string& reason) {
+void Daemon::shutdown(const std::string& reason, bool drain) {
   if (stopped_) return;
   stopped_ = true;
   const std::int64_t begin_ns = monotonic_ns();
@@ -415,7 +417,15 @@ void Daemon::shutdown(const std::string& reason) {
   decoder_stage_->stop();
   label_stage_->stop();
   publisher_stage_->stop();
+  // On a signal the scans still queued are skipped rather than worked through: on a loaded
+  // machine a drain could take longer than the second a stop may.
+  if (!drain) pipeline_->stop();
   pipeline_->join();
+  const pipeline::PipelineStats stopped = pipeline_->stats();
+  if (stopped.stop_discarded + stopped.stop_discarded_mapping > 0) {
+    spdlog::info("stop: {} queued scans skipped by odometry, {} by mapping", stopped.stop_discarded,
+                 stopped.stop_discarded_mapping);
+  }
   tick(monotonic_ns());
   report_status(monotonic_ns(), false, true);
   if (config_.map.save_on_shutdown) save_map("shutdown");

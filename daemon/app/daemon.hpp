@@ -66,7 +66,9 @@ class Daemon {
   /// `periodic`: the regular report (else one on change); `changed`: always logged.
   void report_status(std::int64_t now_ns, bool periodic, bool changed);
   void warn_on_counters();
-  void shutdown(const std::string& reason);
+  /// Stops every stage. `drain`: the pipeline works through what it holds (the end of a
+  /// capture: mapping's last scans reach the map); else it skips it (a signal: within a second).
+  void shutdown(const std::string& reason, bool drain = false);
   /// Writes the snapshot given, or else the joined pipeline's map.
   void save_map(const char* why, const std::vector<map::ExportedPoint>* snapshot = nullptr);
   /// Stalls (logged on change) and the watchdog ping.

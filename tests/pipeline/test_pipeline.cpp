@@ -43,7 +43,8 @@ struct Drive {
 // pushed as fast as push() takes them; with `paced` too, each push waits until odometry has
 // taken the previous scan (so that only mapping can fall behind).
 template <typename Corrupt>
-Drive run_drive(const PipelineConfig& config, int scans, Corrupt corrupt, bool burst = false, bool paced = false) {
+Drive run_drive(const PipelineConfig& config, int scans, Corrupt corrupt, bool burst = false, bool paced = false,
+                bool stop = false) {
   test::Scene scene = test::Scene::street(kSpeed * scans * 0.1 + 20.0, 42);
   scene.add_traffic(kSpeed);
   test::Sensor sensor;
@@ -85,7 +86,11 @@ Drive run_drive(const PipelineConfig& config, int scans, Corrupt corrupt, bool b
     }
     drain();
   }
-  pipeline.finish();
+  if (stop) {
+    pipeline.stop();
+  } else {
+    pipeline.finish();
+  }
   while (pipeline.pop(result)) r.results.push_back(result);
   while (pipeline.pop_mapping(report)) r.reports.push_back(report);
   pipeline.join();
@@ -211,6 +216,33 @@ TEST(Pipeline, RealTimeModeAccountsForEveryScan) {
   std::printf("real time: pushed %llu, input dropped %llu, mapped %llu, mapping dropped %llu\n",
               static_cast<unsigned long long>(s.pushed), static_cast<unsigned long long>(s.input_dropped),
               static_cast<unsigned long long>(s.mapped), static_cast<unsigned long long>(s.mapping_dropped));
+}
+
+// The daemon's SIGTERM: stop() right after a burst skips what is queued instead of working
+// through it, and every scan is still accounted for.
+TEST(Pipeline, StopSkipsTheQueuedScans) {
+  for (const PipelineMode mode : {PipelineMode::kRealTime, PipelineMode::kLockstep}) {
+    for (const bool paced : {false, true}) {
+      PipelineConfig config = synthetic_config(mode);
+      config.input_capacity = 8;
+      const Drive r = run_drive(config, 8, [](int, ScanInput&) {}, true, paced, true);
+      const PipelineStats& s = r.stats;
+      EXPECT_EQ(s.pushed, 8U);
+      // Odometry takes milliseconds a scan, a burst of pushes microseconds; paced, odometry has
+      // taken all but the last, and mapping may still hold some.
+      if (!paced) {
+        EXPECT_GT(s.stop_discarded, 0U);
+      }
+      EXPECT_EQ(s.odometry_done + s.stop_discarded + s.input_dropped, s.pushed);
+      EXPECT_EQ(s.mapped + s.mapping_dropped + s.stop_discarded_mapping, s.odometry_done);
+      EXPECT_LE(r.results.size(), s.odometry_done);
+      std::printf("%s%s stop: pushed %llu, odometry %llu, skipped %llu + %llu\n",
+                  mode == PipelineMode::kRealTime ? "real-time" : "lockstep", paced ? " paced" : "",
+                  static_cast<unsigned long long>(s.pushed), static_cast<unsigned long long>(s.odometry_done),
+                  static_cast<unsigned long long>(s.stop_discarded),
+                  static_cast<unsigned long long>(s.stop_discarded_mapping));
+    }
+  }
 }
 
 // Odometry keeps up, mapping may not (its queue holds one scan): the counters add up, poses
