@@ -39,7 +39,11 @@ std::uint16_t classify_segment(const SegmentFeatures& f, const ClassifierConfig&
   }
   // Walls around a corner (an L, a whole house) have no single normal: tall and smooth suffices.
   const bool corner_walls = span > c.corner_min_span_m && f.smooth_fraction > f.rough_fraction;
-  if ((vertical_surface || corner_walls) && (f.length_m > c.building_min_extent_m || f.height_max_m > c.building_min_top_m)) {
+  // Far off, too sparse for a texture: long and tall suffices.
+  const bool far_walls = span > c.corner_min_span_m && f.length_m > c.untextured_min_length_m &&
+                         f.smooth_fraction <= c.untextured_max_fraction && f.rough_fraction <= c.untextured_max_fraction;
+  if ((vertical_surface || corner_walls || far_walls) &&
+      (f.length_m > c.building_min_extent_m || f.height_max_m > c.building_min_top_m)) {
     if (f.height_max_m < c.fence_max_top_m && f.width_m < c.fence_max_width_m && f.smooth_fraction < c.fence_max_smooth_fraction) {
       return kFence;
     }

@@ -43,6 +43,12 @@ struct ClassifierConfig {
   float building_min_top_m = 2.5F;       ///< ... or its height
   float building_max_normal_z = 0.4F;    ///< |normal.z| of a vertical surface
   float corner_min_span_m = 2.5F;        ///< or this tall (height_max - height_min) and more smooth than rough
+  /// Far away (beyond ~60 m) the returns lie too far apart along a ring for a texture: neither
+  /// smooth nor rough. A segment that tall and at least this long, with at most
+  /// `untextured_max_fraction` of either texture, is a building (farm buildings off a highway,
+  /// 16-21 m long, were other-object; far trees are single crowns, 3-5 m).
+  float untextured_min_length_m = 8.0F;
+  float untextured_max_fraction = 0.05F;
   float fence_max_top_m = 2.0F;
   float fence_max_width_m = 0.6F;
   float fence_max_smooth_fraction = 0.3F;  ///< a fence (mesh, slats) is not a smooth panel

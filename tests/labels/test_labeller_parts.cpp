@@ -229,6 +229,34 @@ TEST(SegmentFeatures, LinePlaneAndBlob) {
   EXPECT_FLOAT_EQ(b.smooth_fraction, 1.0F);
 }
 
+// A farm building 100 m off the highway: its returns are too sparse for a texture, and its
+// walls on two sides give no single vertical normal. Long and tall, it is a building; a far
+// tree crown of the same texture is short, and a textured one is vegetation.
+TEST(SegmentRules, FarUntexturedStructureIsABuilding) {
+  labeller::SegmentFeatures far;
+  far.count = 600;
+  far.length_m = 20.0F;
+  far.width_m = 10.0F;
+  far.height_min_m = 0.3F;
+  far.height_max_m = 6.5F;
+  far.normal = Eigen::Vector3f::UnitZ();
+  far.principal = Eigen::Vector3f::UnitX();
+  far.range_m = 100.0F;
+  const labeller::ClassifierConfig rules;
+  EXPECT_EQ(labeller::classify_segment(far, rules), semantic::kBuilding);
+  labeller::ClassifierConfig without = rules;
+  without.untextured_min_length_m = 1000.0F;
+  EXPECT_EQ(labeller::classify_segment(far, without), semantic::kOtherObject);
+
+  labeller::SegmentFeatures crown = far;
+  crown.count = 60;
+  crown.length_m = 4.0F;
+  crown.width_m = 3.0F;
+  EXPECT_EQ(labeller::classify_segment(crown, rules), semantic::kOtherObject);
+  crown.rough_fraction = 0.3F;
+  EXPECT_EQ(labeller::classify_segment(crown, rules), semantic::kVegetation);
+}
+
 // The class most points got (the smallest id on a tie).
 std::uint16_t majority(const std::map<std::uint16_t, int>& histogram) {
   std::uint16_t best = 0;
