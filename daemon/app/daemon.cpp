@@ -85,6 +85,13 @@ Daemon::Daemon(settings::DaemonConfig config)
   }
   decoder_ = std::make_unique<velodyne::Decoder>(c.sensor.model, c.sensor.return_mode, calibration_, c.decoder);
   labeller_ = make_scan_labeller(c);
+  {
+    const auto warm_up_start = std::chrono::steady_clock::now();
+    labeller_->warm_up(warm_up_scan(calibration_));
+    const double warm_up_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - warm_up_start).count();
+    if (labeller_->source() == LabelSource::kRules) spdlog::info("labeller warmed up on a full scan in {:.0f} ms", warm_up_ms);
+  }
 
   if (mode_.replay) {
     source::PcapSourceConfig pcap = c.input.pcap;

@@ -1,5 +1,8 @@
 #include "daemon/app/scan_labeller.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "core/labeller/label_source_factory.hpp"
@@ -31,6 +34,9 @@ class SourceLabels final : public ScanLabeller {
     return kind_;
   }
   LabelSource source() const override { return kind_; }
+  void warm_up(const Scan& scan) override {
+    if (kind_ == LabelSource::kRules) source_->label(scan, labels_);  // the sidecar reads by scan
+  }
 
  private:
   std::unique_ptr<semantic::LabelSource> source_;
@@ -57,6 +63,37 @@ std::unique_ptr<ScanLabeller> make_sidecar(const settings::DaemonConfig& config)
 }
 
 }  // namespace
+
+Scan warm_up_scan(const velodyne::Calibration& calibration) {
+  constexpr int kFirings = 2250;
+  constexpr double kSensorHeightM = 1.73;
+  constexpr double kWallRangeM = 30.0;
+  Scan scan;
+  scan.points.reserve(static_cast<std::size_t>(kFirings) * calibration.lasers.size());
+  for (int k = 0; k < kFirings; ++k) {
+    const double azimuth_rad = 2.0 * M_PI * k / kFirings;
+    for (std::size_t laser = 0; laser < calibration.lasers.size(); ++laser) {
+      const double elevation_rad = calibration.lasers[laser].vert_correction_rad;
+      // The ground where the beam reaches it within the wall, else the wall.
+      const double ground_m = elevation_rad < 0.0 ? kSensorHeightM / std::tan(-elevation_rad) : kWallRangeM + 1.0;
+      const double horizontal_m = std::min(ground_m, kWallRangeM);
+      const double z_m = horizontal_m < kWallRangeM ? -kSensorHeightM : kWallRangeM * std::tan(elevation_rad);
+      LidarPoint p;
+      p.x_m = static_cast<float>(horizontal_m * std::cos(azimuth_rad));
+      p.y_m = static_cast<float>(horizontal_m * std::sin(azimuth_rad));
+      p.z_m = static_cast<float>(z_m);
+      p.range_m = static_cast<float>(std::hypot(horizontal_m, z_m));
+      p.intensity = 40.0F;
+      p.time_offset_ns = static_cast<std::uint32_t>(k) * 44'000U;  // 99 ms a revolution
+      p.azimuth_cdeg = static_cast<std::uint16_t>(36000 * k / kFirings);
+      p.laser_id = static_cast<std::uint8_t>(laser);
+      p.ring = laser < calibration.ring.size() ? calibration.ring[laser] : static_cast<std::uint8_t>(laser);
+      scan.points.push_back(p);
+    }
+  }
+  scan.duration_ns = (kFirings - 1) * 44'000U;
+  return scan;
+}
 
 std::unique_ptr<ScanLabeller> make_scan_labeller(const settings::DaemonConfig& config) {
   switch (config.labels.kind) {

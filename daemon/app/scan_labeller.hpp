@@ -11,6 +11,7 @@
 #include "core/pose/pose_estimate.hpp"
 #include "core/scan/scan.hpp"
 #include "daemon/settings/daemon_config.hpp"
+#include "drivers/velodyne/calibration.hpp"
 
 namespace saloam::app {
 
@@ -22,7 +23,17 @@ class ScanLabeller {
   /// on unlabelled).
   virtual LabelSource label(const Scan& scan, std::vector<std::uint32_t>& words, preprocess::LabelKind& kind) = 0;
   virtual LabelSource source() const = 0;
+  /// Before the first scan: a labeller that keeps per-point buffers labels `scan` (as large as
+  /// the sensor's largest, warm_up_scan()) and throws the labels away, so that the first real
+  /// scans do not pay for growing and first touching those buffers. Sources whose labels
+  /// follow the capture (the sidecar) do nothing.
+  virtual void warm_up(const Scan& scan) { (void)scan; }
 };
+
+/// A scan with a return from every laser at every firing of a revolution at 10 Hz (2 250
+/// firings: the HDL-64E fires about 2 083 times), over a flat ground 1.73 m below the sensor
+/// and a wall 30 m around it. Lasers and rings as in `calibration`.
+Scan warm_up_scan(const velodyne::Calibration& calibration);
 
 /// Throws config::ConfigError naming labels.source / labels.sidecar when it cannot be built.
 std::unique_ptr<ScanLabeller> make_scan_labeller(const settings::DaemonConfig& config);

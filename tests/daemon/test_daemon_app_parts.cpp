@@ -11,7 +11,11 @@
 #include <thread>
 
 #include "core/ring/spsc_ring.hpp"
+#include "core/labeller/label_source_factory.hpp"
+#include "core/semantic/semantic_class.hpp"
 #include "daemon/app/atomic_file.hpp"
+#include "daemon/app/builtin_calibration.hpp"
+#include "daemon/app/scan_labeller.hpp"
 #include "daemon/app/doorbell.hpp"
 #include "daemon/app/signals.hpp"
 #include "daemon/app/thread_cpu.hpp"
@@ -103,6 +107,34 @@ TEST(SignalFd, DeliversStopAndSaveMapWithABoundedWait) {
   ::kill(::getpid(), SIGTERM);
   EXPECT_EQ(signals.wait(std::chrono::milliseconds(1000), &name), DaemonSignal::kStop);
   EXPECT_STREQ(name, "TERM");
+}
+
+// The warm-up scan has every laser at every firing and takes the labeller through its ground and
+// its segments: the ground returns are ground, the wall's are named segments (its perfectly
+// regular columns come out as pole-like strips, which is all the same for the buffers).
+TEST(WarmUpScan, IsAFullRevolutionOfGroundAndWall) {
+  const velodyne::Calibration calibration = app::load_sensor_calibration(velodyne::Model::kHdl64eS2, "");
+  const Scan scan = app::warm_up_scan(calibration);
+  ASSERT_EQ(scan.points.size(), 2250U * 64U);
+  labeller::RuleBasedSource labeller{labeller::LabellerConfig{}};
+  semantic::ScanLabels labels;
+  labeller.label(scan, labels);
+  ASSERT_EQ(labels.words.size(), scan.points.size());
+  std::size_t ground = 0, ground_right = 0, wall = 0, wall_right = 0;
+  for (std::size_t i = 0; i < scan.points.size(); ++i) {
+    const std::uint16_t id = semantic::semantic_id(labels.words[i]);
+    if (scan.points[i].z_m < -1.7F) {
+      ++ground;
+      ground_right += semantic::is_ground(id);
+    } else {
+      ++wall;
+      wall_right += !semantic::is_ground(id) && id != semantic::kOutlier && id != semantic::kUnlabeled;
+    }
+  }
+  EXPECT_GT(ground, 60000U);
+  EXPECT_GT(wall, 20000U);
+  EXPECT_GT(static_cast<double>(ground_right) / static_cast<double>(ground), 0.9);
+  EXPECT_GT(static_cast<double>(wall_right) / static_cast<double>(wall), 0.9);
 }
 
 TEST(ThreadCpu, ListsNamedThreadsOfThisProcess) {
