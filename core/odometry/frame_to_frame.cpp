@@ -51,6 +51,13 @@ void FrameToFrame::reset() {
   for (auto& index : plane_reference_) index.build({});
 }
 
+void FrameToFrame::restart() {
+  reset();
+  started_ = false;
+  sweep_ = Eigen::Isometry3d::Identity();
+  T_odom_lidar_ = Eigen::Isometry3d::Identity();
+}
+
 void FrameToFrame::hold(std::uint32_t reason, std::int64_t scan_end_stamp_ns, OdometryOutput& out) {
   out.scan_end_stamp_ns = scan_end_stamp_ns;
   out.status = reason | kOdometryHeld;

@@ -87,6 +87,8 @@ class FrameToFrame {
 
   /// Forgets the reference and the velocity; the pose stays.
   void reset();
+  /// As constructed, but for the buffers' capacity: the next scan starts the odometry frame.
+  void restart();
 
  private:
   static constexpr std::size_t kGroups = semantic::kLabelGroupCount;

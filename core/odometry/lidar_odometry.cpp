@@ -79,4 +79,15 @@ void LidarOdometry::finish(OdometryOutput& out) {
   out.timings.total_ms += out.timings.reference_ms;
 }
 
+void LidarOdometry::warm_up(const Scan& scan, std::span<const std::uint32_t> labels, preprocess::LabelKind kind) {
+  const OdometryCounters counters = counters_;
+  OdometryOutput out;
+  process(scan, labels, kind, out);  // the first scan: the reference
+  process(scan, labels, kind, out);  // against itself: the searches and the solve
+  frame_to_frame_.restart();
+  counters_ = counters;
+  kept_.clear();
+  features_.clear();
+}
+
 }  // namespace saloam::odometry

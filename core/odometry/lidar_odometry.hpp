@@ -46,6 +46,11 @@ class LidarOdometry {
   /// less-flat planes, then its features re-projected to its end into out.features (mapping's
   /// input) and indexed as the next scan's reference (not for a held scan).
   void finish(OdometryOutput& out);
+  /// Before the first scan: runs `scan` through every stage, registers it against itself, and
+  /// then starts afresh (FrameToFrame::restart), so that filter 1's, the features', the k-d
+  /// trees' and the solver's buffers have grown to its size and a real-time caller's first
+  /// poses do not wait for that. The poses that follow and the counters are as without it.
+  void warm_up(const Scan& scan, std::span<const std::uint32_t> labels, preprocess::LabelKind kind);
 
   /// The features of the last processed scan, before deskew (for inspection and benchmarks;
   /// its planes only once finish() has run).

@@ -94,6 +94,11 @@ bool Pipeline::push(ScanInput& input) {
   return true;
 }
 
+void Pipeline::warm_up(ScanInput& input) {
+  input.warm_up = true;
+  input_.push_wait(input);  // the queue is empty before the first scan
+}
+
 void Pipeline::finish() {
   if (!finished_.exchange(true)) input_.close();
 }
@@ -191,9 +196,16 @@ void Pipeline::odometry_loop() {
   mapping::MappingInput to_mapping;
   ScanResult result;
   bool mapping_dropped = false;  // the last hand-over dropped a scan: flags the next pose
-  for (std::uint64_t index = 0; input_.pop_wait(input); ++index) {
+  std::uint64_t index = 0;
+  while (input_.pop_wait(input)) {
+    if (input.warm_up) {
+      input.warm_up = false;  // the buffers go round: the next scan in them is a real one
+      odometry_.warm_up(input.scan, input.labels, input.label_kind);
+      continue;
+    }
     if (stopping_.load(std::memory_order_acquire)) {
       stop_discarded_.fetch_add(1, std::memory_order_relaxed);
+      ++index;
       continue;  // popped all the same: the producer's buffers come back, nothing waits
     }
     odometry_step(input, index, to_mapping, result);
@@ -219,6 +231,7 @@ void Pipeline::odometry_loop() {
     }
     odometry_cpu_s_.store(thread_cpu_s(), std::memory_order_relaxed);
     odometry_done_.fetch_add(1, std::memory_order_relaxed);
+    ++index;
   }
   pending_results_.close();
   to_mapping_.close();

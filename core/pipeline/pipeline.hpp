@@ -64,6 +64,8 @@ struct ScanInput {
   preprocess::LabelKind label_kind = preprocess::LabelKind::kNone;
   /// Ground truth per point, for evaluation only (ghost counts); may be empty.
   std::vector<std::uint32_t> truth_labels;
+  /// Pipeline::warm_up()'s scan: odometry grows its buffers on it and publishes nothing.
+  bool warm_up = false;
 };
 
 /// What the pipeline publishes for each scan.
@@ -114,6 +116,11 @@ class Pipeline {
   /// while the input queue is full and returns true. Real time: never waits; false (and the scan
   /// is counted in input_dropped) when the queue is full.
   bool push(ScanInput& input);
+  /// Before the first scan (real time): hands over a scan as large as the largest to come
+  /// (with its labels, if the scans will have some) on which odometry grows its buffers, so
+  /// that the first scans' poses do not wait for that. Neither counted nor published; the
+  /// poses do not change.
+  void warm_up(ScanInput& input);
   /// No more scans: the threads drain their queues and stop.
   void finish();
   /// No more scans, and soon (the daemon's SIGTERM): each thread finishes the scan it holds and

@@ -85,13 +85,6 @@ Daemon::Daemon(settings::DaemonConfig config)
   }
   decoder_ = std::make_unique<velodyne::Decoder>(c.sensor.model, c.sensor.return_mode, calibration_, c.decoder);
   labeller_ = make_scan_labeller(c);
-  {
-    const auto warm_up_start = std::chrono::steady_clock::now();
-    labeller_->warm_up(warm_up_scan(calibration_));
-    const double warm_up_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - warm_up_start).count();
-    if (labeller_->source() == LabelSource::kRules) spdlog::info("labeller warmed up on a full scan in {:.0f} ms", warm_up_ms);
-  }
 
   if (mode_.replay) {
     source::PcapSourceConfig pcap = c.input.pcap;
@@ -116,6 +109,7 @@ Daemon::Daemon(settings::DaemonConfig config)
   // there. Lossless (a replay at --rate max) every CPU is busy and the kernel's choice is better.
   parallel::set_wake_helpers_elsewhere(!mode_.lossless);
   pipeline_ = std::make_unique<pipeline::Pipeline>(pipeline_config(c, mode_));  // names its threads
+  warm_up();
 
   ReceiverConfig receiver;
   receiver.read_timeout = std::chrono::milliseconds(c.input.read_timeout_ms);
@@ -165,6 +159,20 @@ int Daemon::run() {
   receiver_->start();
   supervise();
   return exit_status_;
+}
+
+// The labeller and odometry grow their per-point buffers on a full synthetic scan before the
+// first real one: the first poses after start were 60-75 ms late (twice the usual), their
+// buffers growing and being touched for the first time.
+void Daemon::warm_up() {
+  const auto start = std::chrono::steady_clock::now();
+  pipeline::ScanInput input;
+  input.scan = warm_up_scan(calibration_);
+  labeller_->warm_up(input.scan, input.labels, input.label_kind);
+  const double labels_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const std::size_t points = input.scan.points.size();
+  pipeline_->warm_up(input);  // odometry's part runs on its thread, before the first scan
+  spdlog::info("warm-up: a full revolution of {} points, labelled in {:.0f} ms, handed to odometry", points, labels_ms);
 }
 
 void Daemon::supervise() {

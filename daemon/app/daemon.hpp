@@ -62,6 +62,7 @@ class Daemon {
 
  private:
   void supervise();
+  void warm_up();
   void tick(std::int64_t now_ns);
   /// `periodic`: the regular report (else one on change); `changed`: always logged.
   void report_status(std::int64_t now_ns, bool periodic, bool changed);

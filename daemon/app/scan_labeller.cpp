@@ -34,8 +34,12 @@ class SourceLabels final : public ScanLabeller {
     return kind_;
   }
   LabelSource source() const override { return kind_; }
-  void warm_up(const Scan& scan) override {
-    if (kind_ == LabelSource::kRules) source_->label(scan, labels_);  // the sidecar reads by scan
+  void warm_up(const Scan& scan, std::vector<std::uint32_t>& words, preprocess::LabelKind& kind) override {
+    if (kind_ == LabelSource::kRules) {
+      label(scan, words, kind);
+    } else {
+      ScanLabeller::warm_up(scan, words, kind);  // the sidecar reads its records scan by scan
+    }
   }
 
  private:

@@ -24,10 +24,15 @@ class ScanLabeller {
   virtual LabelSource label(const Scan& scan, std::vector<std::uint32_t>& words, preprocess::LabelKind& kind) = 0;
   virtual LabelSource source() const = 0;
   /// Before the first scan: a labeller that keeps per-point buffers labels `scan` (as large as
-  /// the sensor's largest, warm_up_scan()) and throws the labels away, so that the first real
-  /// scans do not pay for growing and first touching those buffers. Sources whose labels
-  /// follow the capture (the sidecar) do nothing.
-  virtual void warm_up(const Scan& scan) { (void)scan; }
+  /// the sensor's largest, warm_up_scan()) into `words` and `kind`, so that the first real
+  /// scans do not pay for growing and first touching those buffers (the pipeline then warms
+  /// up on the labelled scan). Sources whose labels follow the capture (the sidecar) and no
+  /// labels leave `words` empty.
+  virtual void warm_up(const Scan& scan, std::vector<std::uint32_t>& words, preprocess::LabelKind& kind) {
+    (void)scan;
+    words.clear();
+    kind = preprocess::LabelKind::kNone;
+  }
 };
 
 /// A scan with a return from every laser at every firing of a revolution at 10 Hz (2 250

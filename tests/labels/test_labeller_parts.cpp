@@ -229,6 +229,34 @@ TEST(SegmentFeatures, LinePlaneAndBlob) {
   EXPECT_FLOAT_EQ(b.smooth_fraction, 1.0F);
 }
 
+// Labels depend on the scan alone: a labeller that labelled a larger, different scan before
+// gives the same words as a fresh one (its buffers are reused, never read stale).
+TEST(Labeller, LabelsDoNotDependOnThePreviousScan) {
+  test::SyntheticScene street;
+  street.noise_m = 0.005F;
+  const float g = street.ground_z_m;
+  street.boxes.push_back({{6.0F, -4.0F, g + 0.25F}, {10.5F, -2.2F, g + 1.5F}});
+  street.boxes.push_back({{12.0F, 6.0F, g}, {12.15F, 6.15F, g + 5.0F}});
+  street.boxes.push_back({{-20.0F, -15.0F, g}, {20.0F, -14.5F, g + 8.0F}});
+  street.boxes.push_back({{-40.0F, 4.0F, g}, {40.0F, 8.0F, g + 0.12F}});
+  test::SyntheticScene other;
+  other.columns = 2400;
+  other.noise_m = 0.01F;
+  other.boxes.push_back({{-8.0F, 3.0F, g}, {-2.0F, 9.0F, g + 3.0F}});
+  other.boxes.push_back({{15.0F, -30.0F, g}, {16.0F, 30.0F, g + 12.0F}});
+  const Scan a = test::render(street);
+  const Scan b = test::render(other, 7);
+  ASSERT_GT(b.points.size(), a.points.size());
+  labeller::RuleBasedLabeller fresh;
+  std::vector<semantic::LabelWord> expected;
+  fresh.label(a, expected);
+  labeller::RuleBasedLabeller used;
+  std::vector<semantic::LabelWord> labels;
+  used.label(b, labels);
+  used.label(a, labels);
+  EXPECT_EQ(labels, expected);
+}
+
 // A farm building 100 m off the highway: its returns are too sparse for a texture, and its
 // walls on two sides give no single vertical normal. Long and tall, it is a building; a far
 // tree crown of the same texture is short, and a textured one is vegetation.

@@ -44,7 +44,7 @@ struct Drive {
 // taken the previous scan (so that only mapping can fall behind).
 template <typename Corrupt>
 Drive run_drive(const PipelineConfig& config, int scans, Corrupt corrupt, bool burst = false, bool paced = false,
-                bool stop = false) {
+                bool stop = false, bool warm_up = false) {
   test::Scene scene = test::Scene::street(kSpeed * scans * 0.1 + 20.0, 42);
   scene.add_traffic(kSpeed);
   test::Sensor sensor;
@@ -67,6 +67,17 @@ Drive run_drive(const PipelineConfig& config, int scans, Corrupt corrupt, bool b
     for (int k = 0; k < scans; ++k) render(k, inputs[static_cast<std::size_t>(k)]);
   }
   Pipeline pipeline(config);
+  if (warm_up) {
+    // A scan of the same drive, rendered at twice the azimuth resolution: larger than the rest.
+    test::Sensor dense = sensor;
+    dense.azimuth_steps *= 2;
+    test::RenderedScan rendered = test::render(scene, test::drive_pose(3.0, kSpeed, kYawRate), 3.0, dense, 99);
+    ScanInput warm;
+    warm.scan = std::move(rendered.scan);
+    warm.labels = std::move(rendered.without_motion);
+    warm.label_kind = preprocess::LabelKind::kWithoutMotion;
+    pipeline.warm_up(warm);
+  }
   ScanResult result;
   mapping::MappingOutput report;
   const auto drain = [&] {
@@ -216,6 +227,21 @@ TEST(Pipeline, RealTimeModeAccountsForEveryScan) {
   std::printf("real time: pushed %llu, input dropped %llu, mapped %llu, mapping dropped %llu\n",
               static_cast<unsigned long long>(s.pushed), static_cast<unsigned long long>(s.input_dropped),
               static_cast<unsigned long long>(s.mapped), static_cast<unsigned long long>(s.mapping_dropped));
+}
+
+// The daemon's warm-up: odometry runs a larger scan through every stage before the first one,
+// and then starts afresh: the same poses, the same reports, nothing counted or published.
+TEST(Pipeline, WarmUpChangesNoPose) {
+  const Drive plain = run_drive(synthetic_config(), 12);
+  const Drive warmed = run_drive(synthetic_config(), 12, [](int, ScanInput&) {}, false, false, false, true);
+  ASSERT_EQ(warmed.results.size(), plain.results.size());
+  for (std::size_t k = 0; k < plain.results.size(); ++k) {
+    EXPECT_EQ(warmed.results[k].index, plain.results[k].index);
+    EXPECT_TRUE(warmed.results[k].pose.T_world_lidar.matrix() == plain.results[k].pose.T_world_lidar.matrix()) << k;
+    EXPECT_EQ(warmed.results[k].odometry_status, plain.results[k].odometry_status) << k;
+  }
+  EXPECT_EQ(warmed.stats.pushed, plain.stats.pushed);
+  EXPECT_EQ(warmed.stats.odometry_done, plain.stats.odometry_done);
 }
 
 // The daemon's SIGTERM: stop() right after a burst skips what is queued instead of working
