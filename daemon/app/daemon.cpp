@@ -171,8 +171,10 @@ void Daemon::warm_up() {
   labeller_->warm_up(input.scan, input.labels, input.label_kind);
   const double labels_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   const std::size_t points = input.scan.points.size();
-  pipeline_->warm_up(input);  // odometry's part runs on its thread, before the first scan
-  spdlog::info("warm-up: a full revolution of {} points, labelled in {:.0f} ms, handed to odometry", points, labels_ms);
+  const bool labelled = input.label_kind != preprocess::LabelKind::kNone;
+  pipeline_->warm_up(input);  // odometry's part runs on its thread, before the first scan (`input` is swapped)
+  spdlog::info("warm-up: a full revolution of {} points, {} in {:.0f} ms, handed to odometry", points,
+               labelled ? "made and labelled" : "made (no labeller to warm up)", labels_ms);
 }
 
 void Daemon::supervise() {
