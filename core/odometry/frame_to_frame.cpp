@@ -174,10 +174,15 @@ void FrameToFrame::search(const features::FeatureSet& query, bool per_point_time
 
 void FrameToFrame::associate_and_solve(const features::FeatureSet& query, bool per_point_time, OdometryOutput& out) {
   const Eigen::Isometry3d initial_guess = motion();
-  const std::uint32_t min_rounds =
-      has_velocity_ ? config_.rounds : std::max(config_.rounds, config_.rounds_without_velocity);
-  const std::uint32_t max_rounds = has_velocity_ ? min_rounds : std::max(min_rounds, config_.max_rounds_without_velocity);
+  // With a velocity, the prediction is usually right to a centimetre or two: a round that
+  // moved the estimate by less than reassociate_step_m would find almost the same
+  // correspondences again, so the solve stops there. Without one, until converged_step_m.
+  const std::uint32_t min_rounds = has_velocity_ ? 1 : std::max(config_.rounds, config_.rounds_without_velocity);
+  const std::uint32_t max_rounds =
+      has_velocity_ ? config_.rounds : std::max(min_rounds, config_.max_rounds_without_velocity);
+  const double enough_step_m = has_velocity_ ? config_.reassociate_step_m : config_.converged_step_m;
   for (std::uint32_t round = 0; round < max_rounds; ++round) {
+    out.solve_rounds = round + 1;
     const auto association_start = Clock::now();
     ceres::Problem::Options problem_options;
     problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -237,7 +242,7 @@ void FrameToFrame::associate_and_solve(const features::FeatureSet& query, bool p
     }
 
     const bool last_round = round + 1 == max_rounds ||
-                            (round + 1 >= min_rounds && step_m(before_round, motion()) < config_.converged_step_m);
+                            (round + 1 >= min_rounds && step_m(before_round, motion()) < enough_step_m);
     if (last_round) {
       const auto degeneracy_start = Clock::now();
       const auto information = scaled_information(problem, motion_.q(), motion_.t(), config_.degeneracy.rotation_lever_m);

@@ -42,6 +42,7 @@ void LidarOdometry::estimate(const Scan& scan, std::span<const std::uint32_t> la
   registered_ = false;
   out.scan_sequence = scan.sequence;
   out.timings = StageTimings{};
+  out.solve_rounds = 0;
   const std::int64_t scan_end_stamp_ns = scan.device_stamp_ns + scan.duration_ns;
 
   const auto filter_result = filter_.run(scan, labels, kind, kept_, out.filter);

@@ -99,6 +99,9 @@ struct OdometryOutput {
   Eigen::Isometry3d T_prev_curr = Eigen::Isometry3d::Identity();
   Degeneracy degeneracy;
   CorrespondenceCounts correspondences;
+  /// Association + solve rounds the scan's solve ran (0: not solved): the first solve runs
+  /// until it converges, later ones stop after one round when the prediction was already right.
+  std::uint32_t solve_rounds = 0;
   /// edges (less sharp) and planes (less flat) re-projected to the scan end frame, with labels;
   /// sharp_edges and flat_planes are left empty. Empty when the scan was not used.
   features::FeatureSet features;

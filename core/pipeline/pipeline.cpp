@@ -247,6 +247,7 @@ void Pipeline::describe(std::uint64_t index, const mapping::MappingInput& scan, 
   result.odometry_status = odometry.status;
   result.odometry_timings = odometry.timings;
   result.odometry_correspondences = odometry.correspondences;
+  result.odometry_rounds = odometry.solve_rounds;
   result.filter = odometry.filter;
   result.edges = held ? 0U : static_cast<std::uint32_t>(features.edges.size());
   result.planes = held ? 0U : static_cast<std::uint32_t>(features.planes.size());

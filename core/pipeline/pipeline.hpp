@@ -81,6 +81,7 @@ struct ScanResult {
   double labels_ms = 0.0;              ///< the pipeline's label source (0 if the labels were pushed)
   odometry::StageTimings odometry_timings;
   odometry::CorrespondenceCounts odometry_correspondences;
+  std::uint32_t odometry_rounds = 0;   ///< association + solve rounds (odometry::OdometryOutput::solve_rounds)
   preprocess::FilterCounters filter;
   std::uint32_t edges = 0;             ///< less-sharp edges handed to mapping
   std::uint32_t planes = 0;            ///< less-flat planes handed to mapping (0 in real time: made after the pose)

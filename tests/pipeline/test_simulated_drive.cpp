@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -68,6 +70,27 @@ class SimulatedDrive : public ::testing::Test {
   static nlohmann::json summary(const std::filesystem::path& run_dir) {
     return nlohmann::json::parse(slurp(run_dir / "summary.json"));
   }
+  // The odometry_rounds column of timings.csv, one entry per scan.
+  static std::vector<int> odometry_rounds(const std::filesystem::path& run_dir) {
+    std::ifstream in(run_dir / "timings.csv");
+    std::string line;
+    std::getline(in, line);
+    std::stringstream header(line);
+    int column = -1;
+    std::string name;
+    for (int i = 0; std::getline(header, name, ','); ++i) {
+      if (name == "odometry_rounds") column = i;
+    }
+    EXPECT_GE(column, 0) << "timings.csv has no odometry_rounds column: " << line;
+    std::vector<int> rounds;
+    while (column >= 0 && std::getline(in, line)) {
+      std::stringstream fields(line);
+      std::string field;
+      for (int i = 0; i <= column; ++i) std::getline(fields, field, ',');
+      rounds.push_back(std::stoi(field));
+    }
+    return rounds;
+  }
 
   static inline std::filesystem::path dir_;
   static inline Command sim_;
@@ -86,6 +109,19 @@ TEST_F(SimulatedDrive, SemanticModeWithGroundTruthLabelsStaysUnderItsBound) {
   const auto s = summary(out);
   EXPECT_EQ(s["ghost_points"], 0);  // labels that carry motion: filter 1 drops every moving point
   EXPECT_EQ(s["held_poses"], 0);
+  // The first solve (no velocity) runs its four rounds at least; later ones mostly stop after
+  // one, when the prediction was right to reassociate_step_m. Recorded: all 27 after one.
+  const std::vector<int> rounds = odometry_rounds(out);
+  ASSERT_EQ(rounds.size(), e.association.ref.size());
+  EXPECT_EQ(rounds[0], 0);
+  EXPECT_GE(rounds[1], 4);
+  int one = 0;
+  for (std::size_t k = 2; k < rounds.size(); ++k) {
+    EXPECT_GE(rounds[k], 1) << "scan " << k;
+    EXPECT_LE(rounds[k], 2) << "scan " << k;
+    one += rounds[k] == 1;
+  }
+  EXPECT_GE(one, static_cast<int>(rounds.size() - 2) * 3 / 4);
 }
 
 TEST_F(SimulatedDrive, GeometricModeStaysUnderItsBoundAndFilter2RemovesGhosts) {

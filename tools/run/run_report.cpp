@@ -78,7 +78,7 @@ void RunReport::write_timings(const std::filesystem::path& path) const {
          "odometry_pose_ms,odometry_reference_ms,odometry_ms,map_visibility_ms,map_prepare_ms,map_downsample_ms,map_association_ms,map_solve_ms,"
          "map_degeneracy_ms,map_filter_ms,map_insert_ms,mapping_ms,kept_points,edges,planes,"
          "odometry_correspondences,map_correspondences,map_edges,map_planes,map_cubes,seen_through,"
-         "label_conflicts,deleted,movable_held,pending_confirmed,pending_rejected\n";
+         "label_conflicts,deleted,movable_held,pending_confirmed,pending_rejected,odometry_rounds\n";
   for (const auto& r : results_) {
     const auto* m = report_of(r.index);
     const mapping::MappingOutput none;
@@ -93,10 +93,11 @@ void RunReport::write_timings(const std::filesystem::path& path) const {
         << fmt::format("{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},", t.visibility_ms,
                        t.prepare_ms, t.downsample_ms, t.association_ms, t.solve_ms, t.degeneracy_ms, t.filter_ms,
                        t.insert_ms, t.total_ms)
-        << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.filter.kept, r.edges, r.planes,
+        << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.filter.kept, r.edges, r.planes,
                        r.odometry_correspondences.total(), map.correspondences.total(), map.map.edges, map.map.planes,
                        map.map.cubes, map.dynamic.seen_through, map.dynamic.label_conflicts, map.dynamic.deleted,
-                       map.dynamic.movable_held, map.dynamic.pending_confirmed, map.dynamic.pending_rejected);
+                       map.dynamic.movable_held, map.dynamic.pending_confirmed, map.dynamic.pending_rejected,
+                       r.odometry_rounds);
   }
   if (!out) throw std::runtime_error(path.string() + ": write failed");
 }

@@ -1,0 +1,82 @@
+// How many association + solve rounds frame-to-frame odometry runs: the first solve (no
+// velocity yet) until it converges, a later one a single round when the constant-velocity
+// prediction was already right, and both of `rounds` when the motion changed.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "core/odometry/lidar_odometry.hpp"
+#include "core/odometry/se3.hpp"
+#include "tests/odometry/synthetic_lidar.hpp"
+
+namespace saloam::odometry {
+namespace {
+
+// 0.8 m forward and 1 degree per scan.
+Eigen::Isometry3d step() {
+  Vector6d xi;
+  xi << 0.8, 0.0, 0.0, 0.0, 0.0, 0.0174533;
+  return se3_exp(xi);
+}
+
+Scan scan_at(const Eigen::Isometry3d& T_world_lidar, std::uint64_t sequence) {
+  test::SimulatedLidar lidar;
+  lidar.columns = 900;
+  return test::simulate_scan(test::box_room(), lidar, [&](double) { return T_world_lidar; }, sequence);
+}
+
+LidarOdometry make_odometry(double reassociate_step_m) {
+  LidarOdometryConfig config;
+  config.features.mode = features::FeatureMode::kGeometric;
+  config.odometry.deskew = false;
+  config.odometry.reassociate_step_m = reassociate_step_m;
+  return LidarOdometry(config);
+}
+
+struct Rounds {
+  std::vector<std::uint32_t> per_scan;
+  double max_error_m = 0.0;
+};
+
+// Scans 0-3 at a constant velocity, then scan 4 after a stop (no motion since scan 3).
+Rounds run(double reassociate_step_m) {
+  LidarOdometry odometry = make_odometry(reassociate_step_m);
+  Rounds rounds;
+  OdometryOutput out;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  for (std::uint64_t k = 0; k < 5; ++k) {
+    if (k > 0 && k < 4) T = T * step();
+    odometry.process(scan_at(T, k), {}, preprocess::LabelKind::kNone, out);
+    rounds.per_scan.push_back(out.solve_rounds);
+    rounds.max_error_m = std::max(rounds.max_error_m, (out.T_odom_lidar.translation() - T.translation()).norm());
+  }
+  return rounds;
+}
+
+// The box room's few planes resolve the motion to a centimetre or so, and a round may move the
+// estimate by a few: 5 cm is "close enough" here (the default, 3 cm, is for real scenes; see
+// SimulatedDrive.SemanticModeWithGroundTruthLabelsStaysUnderItsBound).
+TEST(SolveRounds, ARightPredictionTakesOneRoundAndAChangeOfMotionTwo) {
+  const Rounds r = run(0.05);
+  ASSERT_EQ(r.per_scan.size(), 5U);
+  EXPECT_EQ(r.per_scan[0], 0U);  // the first scan: nothing to solve against
+  EXPECT_GE(r.per_scan[1], 4U);  // no velocity yet: from the identity, 0.8 m off
+  // At the constant velocity the prediction is right: one of the two solves stops after a round.
+  EXPECT_EQ(std::min(r.per_scan[2], r.per_scan[3]), 1U);
+  EXPECT_LE(std::max(r.per_scan[2], r.per_scan[3]), 2U);
+  EXPECT_EQ(r.per_scan[4], 2U);  // stopped: the prediction is 0.8 m off, the first round moves far
+  EXPECT_LT(r.max_error_m, 0.05);
+}
+
+TEST(SolveRounds, NoReassociationStepKeepsALoamsFixedRounds) {
+  const Rounds r = run(0.0);
+  ASSERT_EQ(r.per_scan.size(), 5U);
+  EXPECT_GE(r.per_scan[1], 4U);
+  for (std::size_t k = 2; k < r.per_scan.size(); ++k) EXPECT_EQ(r.per_scan[k], 2U) << "scan " << k;
+  EXPECT_LT(r.max_error_m, 0.05);
+}
+
+}  // namespace
+}  // namespace saloam::odometry
