@@ -186,8 +186,8 @@ odometry:
     nearby_rings: 2
     # Huber loss scale, m. Range: 0.0001 to 10. Default: 0.1.
     huber_m: 0.1
-    # Association and solve rounds, at most: a solve stops after a round that moves the estimate
-    # by less than reassociate_step_m. Range: 1 to 20. Default: 2.
+    # Association and solve rounds (at most, with reassociate_step_m). Range: 1 to 20. Default:
+    # 2.
     rounds: 2
     # Ceres iterations per round. Range: 1 to 100. Default: 4.
     iterations_per_round: 4
@@ -199,9 +199,10 @@ odometry:
     # The first solve has converged when a round moves the estimate by less (translation plus
     # rotation at 10 m), m. Range: 1e-06 to 1. Default: 0.01.
     converged_step_m: 0.01
-    # A later solve stops after a round that moves the estimate by less (as converged_step_m); 0
-    # keeps A-LOAM's fixed rounds, m. Range: 0 to 1. Default: 0.03.
-    reassociate_step_m: 0.03
+    # A later solve stops after a round that moves the estimate by less (as converged_step_m);
+    # 0: A-LOAM's fixed rounds. 0.03 cuts the pose's latency by 0.5-2 ms, but costs the highway
+    # drive 5 % t_err (BENCHMARK.md ## Mapping), m. Range: 0 to 1. Default: 0.
+    reassociate_step_m: 0
     # Flag the pose when fewer correspondences are found. Range: 0 to 100000. Default: 10.
     warn_below_correspondences: 10
     # A scan with fewer features is not used: the pose holds. Range: 1 to 100000. Default: 10.

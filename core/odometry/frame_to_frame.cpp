@@ -175,8 +175,8 @@ void FrameToFrame::search(const features::FeatureSet& query, bool per_point_time
 void FrameToFrame::associate_and_solve(const features::FeatureSet& query, bool per_point_time, OdometryOutput& out) {
   const Eigen::Isometry3d initial_guess = motion();
   // With a velocity, the prediction is usually right to a centimetre or two: a round that
-  // moved the estimate by less than reassociate_step_m would find almost the same
-  // correspondences again, so the solve stops there. Without one, until converged_step_m.
+  // moved the estimate by less than reassociate_step_m (when set) would find almost the same
+  // correspondences again, so the solve may stop there. Without one, until converged_step_m.
   const std::uint32_t min_rounds = has_velocity_ ? 1 : std::max(config_.rounds, config_.rounds_without_velocity);
   const std::uint32_t max_rounds =
       has_velocity_ ? config_.rounds : std::max(min_rounds, config_.max_rounds_without_velocity);

@@ -39,7 +39,7 @@ struct OdometryConfig {
   int nearby_rings = 2;                   ///< second / third points within +-rings (A-LOAM 2.5)
   double huber_m = 0.1;                   ///< Huber loss scale (A-LOAM), m
   /// Association + solve rounds (A-LOAM: 2), at most: a solve with a velocity stops after a
-  /// round that moved the estimate by less than reassociate_step_m [ours].
+  /// round that moved the estimate by less than reassociate_step_m, when that is set [ours].
   std::uint32_t rounds = 2;
   std::uint32_t iterations_per_round = 4; ///< Ceres iterations per round (A-LOAM)
   /// The first solve, when no velocity is known yet, starts from the identity: started at
@@ -54,12 +54,14 @@ struct OdometryConfig {
   /// A round moved the estimate by less than this (translation plus the rotation's arc at
   /// 10 m): the first solve has converged, m.
   double converged_step_m = 0.01;
-  /// A later solve (from the constant-velocity prediction) stops after a round that moved the
-  /// estimate by less than this (as converged_step_m), m [ours]: another round would search
-  /// from almost the same pose and find almost the same correspondences. On the simulated
-  /// drives nine scans in ten stop after one round, with the same accuracy and 1.5-2 ms less
-  /// before the pose. 0 keeps A-LOAM's fixed `rounds`.
-  double reassociate_step_m = 0.03;
+  /// A later solve (from the constant-velocity prediction) may stop after a round that moved
+  /// the estimate by less than this (as converged_step_m), m [ours]: another round would search
+  /// from almost the same pose. 0 (the default) keeps A-LOAM's fixed `rounds`. 0.03 takes 0.5-2
+  /// ms off the pose's latency (one round on 26-35 % of the urban drive's scans, 87-91 % of the
+  /// default drive's) at the same accuracy there, but moves the highway drive's semantic t_err
+  /// by +5 %, where the motion along the road is weakly constrained and the result depends on
+  /// the starting guess (BENCHMARK.md ## Mapping).
+  double reassociate_step_m = 0.0;
   std::uint32_t warn_below_correspondences = 10;  ///< status flag below this many (A-LOAM)
   /// A scan with fewer sharp + flat points, or fewer less-sharp + less-flat ones, is not used:
   /// the pose holds.

@@ -48,8 +48,7 @@ void bind_frame_to_frame(ConfigVisitor& v, odometry::OdometryConfig& c) {
   v.value("nearby_rings", c.nearby_rings, 1, 16, "Second and third points within this many rings");
   v.value("huber_m", c.huber_m, 1e-4, 10.0, "Huber loss scale, m");
   v.value("rounds", c.rounds, 1U, 20U,
-          "Association and solve rounds, at most: a solve stops after a round that moves the estimate by less than "
-          "reassociate_step_m");
+          "Association and solve rounds (at most, with reassociate_step_m)");
   v.value("iterations_per_round", c.iterations_per_round, 1U, 100U, "Ceres iterations per round");
   v.value("rounds_without_velocity", c.rounds_without_velocity, 1U, 50U,
           "Rounds the first solve (no velocity yet) runs at least");
@@ -58,8 +57,9 @@ void bind_frame_to_frame(ConfigVisitor& v, odometry::OdometryConfig& c) {
   v.value("converged_step_m", c.converged_step_m, 1e-6, 1.0,
           "The first solve has converged when a round moves the estimate by less (translation plus rotation at 10 m), m");
   v.value("reassociate_step_m", c.reassociate_step_m, 0.0, 1.0,
-          "A later solve stops after a round that moves the estimate by less (as converged_step_m); 0 keeps "
-          "A-LOAM's fixed rounds, m");
+          "A later solve stops after a round that moves the estimate by less (as converged_step_m); 0: A-LOAM's "
+          "fixed rounds. 0.03 cuts the pose's latency by 0.5-2 ms, but costs the highway drive 5 % t_err "
+          "(BENCHMARK.md ## Mapping), m");
   v.value("warn_below_correspondences", c.warn_below_correspondences, 0U, 100000U,
           "Flag the pose when fewer correspondences are found");
   v.value("min_features", c.min_features, 1U, 100000U, "A scan with fewer features is not used: the pose holds");

@@ -56,8 +56,7 @@ Rounds run(double reassociate_step_m) {
 }
 
 // The box room's few planes resolve the motion to a centimetre or so, and a round may move the
-// estimate by a few: 5 cm is "close enough" here (the default, 3 cm, is for real scenes; see
-// SimulatedDrive.SemanticModeWithGroundTruthLabelsStaysUnderItsBound).
+// estimate by a few: 5 cm is "close enough" here (on the simulated drives 3 cm is: docs/odometry.md).
 TEST(SolveRounds, ARightPredictionTakesOneRoundAndAChangeOfMotionTwo) {
   const Rounds r = run(0.05);
   ASSERT_EQ(r.per_scan.size(), 5U);
@@ -70,7 +69,8 @@ TEST(SolveRounds, ARightPredictionTakesOneRoundAndAChangeOfMotionTwo) {
   EXPECT_LT(r.max_error_m, 0.05);
 }
 
-TEST(SolveRounds, NoReassociationStepKeepsALoamsFixedRounds) {
+TEST(SolveRounds, TheDefaultKeepsALoamsFixedRounds) {
+  EXPECT_EQ(OdometryConfig{}.reassociate_step_m, 0.0);
   const Rounds r = run(0.0);
   ASSERT_EQ(r.per_scan.size(), 5U);
   EXPECT_GE(r.per_scan[1], 4U);

@@ -109,19 +109,13 @@ TEST_F(SimulatedDrive, SemanticModeWithGroundTruthLabelsStaysUnderItsBound) {
   const auto s = summary(out);
   EXPECT_EQ(s["ghost_points"], 0);  // labels that carry motion: filter 1 drops every moving point
   EXPECT_EQ(s["held_poses"], 0);
-  // The first solve (no velocity) runs its four rounds at least; later ones mostly stop after
-  // one, when the prediction was right to reassociate_step_m. Recorded: all 27 after one.
+  // The first solve (no velocity) runs its four rounds at least; later ones A-LOAM's two
+  // (reassociate_step_m 0, the default; tests/odometry/test_solve_rounds.cpp sets it).
   const std::vector<int> rounds = odometry_rounds(out);
   ASSERT_EQ(rounds.size(), e.association.ref.size());
   EXPECT_EQ(rounds[0], 0);
   EXPECT_GE(rounds[1], 4);
-  int one = 0;
-  for (std::size_t k = 2; k < rounds.size(); ++k) {
-    EXPECT_GE(rounds[k], 1) << "scan " << k;
-    EXPECT_LE(rounds[k], 2) << "scan " << k;
-    one += rounds[k] == 1;
-  }
-  EXPECT_GE(one, static_cast<int>(rounds.size() - 2) * 3 / 4);
+  for (std::size_t k = 2; k < rounds.size(); ++k) EXPECT_EQ(rounds[k], 2) << "scan " << k;
 }
 
 TEST_F(SimulatedDrive, GeometricModeStaysUnderItsBoundAndFilter2RemovesGhosts) {
