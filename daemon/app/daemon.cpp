@@ -409,6 +409,13 @@ void Daemon::log_run_latency() const {
                         s.quantile_us(0.5) * 1e-3, s.quantile_us(0.99) * 1e-3, s.quantile_us(1.0) * 1e-3);
   }
   if (!text.empty()) spdlog::info("latency over the run (last packet of a scan -> sent): {}", text);
+  status::LatencySnapshot labels;
+  label_stage_->label_time().snapshot(labels);
+  if (labels.total() != 0) {
+    spdlog::info("labels thread per scan (wall time, labels {}): p50 {:.2f} ms p99 {:.2f} ms max {:.2f} ms",
+                 udp_pose::to_string(labeller_->source()), labels.quantile_us(0.5) * 1e-3, labels.quantile_us(0.99) * 1e-3,
+                 labels.quantile_us(1.0) * 1e-3);
+  }
   status::LatencySnapshot odometry;
   latency.odometry.snapshot(odometry);
   if (odometry.total() != 0) {

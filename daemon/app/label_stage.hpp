@@ -11,6 +11,7 @@
 #include "daemon/app/decoder_stage.hpp"
 #include "core/pipeline/pipeline.hpp"
 #include "daemon/app/scan_labeller.hpp"
+#include "daemon/status/latency_histogram.hpp"
 
 namespace saloam::app {
 
@@ -27,6 +28,9 @@ class LabelStage {
   /// The label source of the scan with this sequence (recent scans only).
   LabelSource label_source_of(std::uint64_t scan_sequence) const;
   LabelSource last_label_source() const { return static_cast<LabelSource>(last_source_.load(std::memory_order_relaxed)); }
+  /// Wall time of each scan's labelling (the labeller, or reading the sidecar): the part of the
+  /// pose's latency before odometry.
+  const status::LatencyHistogram& label_time() const { return label_time_; }
 
  private:
   void run(std::stop_token stop);
@@ -43,6 +47,7 @@ class LabelStage {
   static constexpr std::size_t kSourceHistory = 256;
   std::array<std::atomic<std::uint8_t>, kSourceHistory> sources_{};
   std::atomic<std::uint8_t> last_source_{0};
+  status::LatencyHistogram label_time_;
   StageThread thread_;  // last: stopped before the members its loop uses are destroyed
 };
 
