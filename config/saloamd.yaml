@@ -200,8 +200,8 @@ odometry:
     # rotation at 10 m), m. Range: 1e-06 to 1. Default: 0.01.
     converged_step_m: 0.01
     # A later solve stops after a round that moves the estimate by less (as converged_step_m);
-    # 0: A-LOAM's fixed rounds. 0.03 cuts the pose's latency by 0.5-2 ms, but costs the highway
-    # drive 5 % t_err (BENCHMARK.md ## Mapping), m. Range: 0 to 1. Default: 0.
+    # 0: A-LOAM's fixed rounds. 0.03 cuts the pose's latency by about 2 ms, but costs the
+    # highway drive 5 % t_err (BENCHMARK.md ## Mapping), m. Range: 0 to 1. Default: 0.
     reassociate_step_m: 0
     # Flag the pose when fewer correspondences are found. Range: 0 to 100000. Default: 10.
     warn_below_correspondences: 10

@@ -56,9 +56,9 @@ struct OdometryConfig {
   double converged_step_m = 0.01;
   /// A later solve (from the constant-velocity prediction) may stop after a round that moved
   /// the estimate by less than this (as converged_step_m), m [ours]: another round would search
-  /// from almost the same pose. 0 (the default) keeps A-LOAM's fixed `rounds`. 0.03 takes 0.5-2
-  /// ms off the pose's latency (one round on 26-35 % of the urban drive's scans, 87-91 % of the
-  /// default drive's) at the same accuracy there, but moves the highway drive's semantic t_err
+  /// from almost the same pose. 0 (the default) keeps A-LOAM's fixed `rounds`. 0.03 takes about 2 ms
+  /// off the pose's latency in saloamd (one round on 26-35 % of the urban drive's scans, 87-92 %
+  /// of the default drive's) at the same accuracy there, but moves the highway drive's semantic t_err
   /// by +5 %, where the motion along the road is weakly constrained and the result depends on
   /// the starting guess (BENCHMARK.md ## Mapping).
   double reassociate_step_m = 0.0;

@@ -58,7 +58,7 @@ void bind_frame_to_frame(ConfigVisitor& v, odometry::OdometryConfig& c) {
           "The first solve has converged when a round moves the estimate by less (translation plus rotation at 10 m), m");
   v.value("reassociate_step_m", c.reassociate_step_m, 0.0, 1.0,
           "A later solve stops after a round that moves the estimate by less (as converged_step_m); 0: A-LOAM's "
-          "fixed rounds. 0.03 cuts the pose's latency by 0.5-2 ms, but costs the highway drive 5 % t_err "
+          "fixed rounds. 0.03 cuts the pose's latency by about 2 ms, but costs the highway drive 5 % t_err "
           "(BENCHMARK.md ## Mapping), m");
   v.value("warn_below_correspondences", c.warn_below_correspondences, 0U, 100000U,
           "Flag the pose when fewer correspondences are found");

@@ -140,4 +140,12 @@ inline Scan simulate_scan(const Scene& scene, const SimulatedLidar& lidar,
   return scan;
 }
 
+/// A scan of box_room() with every firing at T_world_lidar (no motion within the sweep), at
+/// 900 columns: the odometry tests' scene.
+inline Scan box_room_scan(const Eigen::Isometry3d& T_world_lidar, std::uint64_t sequence) {
+  SimulatedLidar lidar;
+  lidar.columns = 900;
+  return simulate_scan(box_room(), lidar, [&](double) { return T_world_lidar; }, sequence);
+}
+
 }  // namespace saloam::test

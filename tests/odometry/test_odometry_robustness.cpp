@@ -21,10 +21,7 @@ Eigen::Isometry3d step() {
 }
 
 Scan good_scan(int index) {
-  test::SimulatedLidar lidar;
-  lidar.columns = 900;
-  const Eigen::Isometry3d T = scale_motion(step(), index);
-  return test::simulate_scan(test::box_room(), lidar, [&](double) { return T; }, static_cast<std::uint64_t>(index));
+  return test::box_room_scan(scale_motion(step(), index), static_cast<std::uint64_t>(index));
 }
 
 LidarOdometry make_odometry() {

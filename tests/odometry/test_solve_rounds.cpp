@@ -1,6 +1,7 @@
 // How many association + solve rounds frame-to-frame odometry runs: the first solve (no
-// velocity yet) until it converges, a later one a single round when the constant-velocity
-// prediction was already right, and both of `rounds` when the motion changed.
+// velocity yet) until it converges; a later one, with reassociate_step_m set, a single round
+// when the constant-velocity prediction was already right and both of `rounds` when the motion
+// changed; by default always both.
 
 #include <gtest/gtest.h>
 
@@ -19,12 +20,6 @@ Eigen::Isometry3d step() {
   Vector6d xi;
   xi << 0.8, 0.0, 0.0, 0.0, 0.0, 0.0174533;
   return se3_exp(xi);
-}
-
-Scan scan_at(const Eigen::Isometry3d& T_world_lidar, std::uint64_t sequence) {
-  test::SimulatedLidar lidar;
-  lidar.columns = 900;
-  return test::simulate_scan(test::box_room(), lidar, [&](double) { return T_world_lidar; }, sequence);
 }
 
 LidarOdometry make_odometry(double reassociate_step_m) {
@@ -48,7 +43,7 @@ Rounds run(double reassociate_step_m) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   for (std::uint64_t k = 0; k < 5; ++k) {
     if (k > 0 && k < 4) T = T * step();
-    odometry.process(scan_at(T, k), {}, preprocess::LabelKind::kNone, out);
+    odometry.process(test::box_room_scan(T, k), {}, preprocess::LabelKind::kNone, out);
     rounds.per_scan.push_back(out.solve_rounds);
     rounds.max_error_m = std::max(rounds.max_error_m, (out.T_odom_lidar.translation() - T.translation()).norm());
   }
