@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 
+#include "core/odometry/se3.hpp"
 #include "core/scan/scan.hpp"
 #include "core/semantic/semantic_class.hpp"
 
@@ -138,6 +139,13 @@ inline Scan simulate_scan(const Scene& scene, const SimulatedLidar& lidar,
   }
   scan.packet_count = static_cast<std::uint32_t>(lidar.columns / 12);
   return scan;
+}
+
+/// One scan's motion in the odometry tests: 0.8 m forward and 1 degree of yaw.
+inline Eigen::Isometry3d forward_and_turn() {
+  odometry::Vector6d xi;
+  xi << 0.8, 0.0, 0.0, 0.0, 0.0, 0.0174533;
+  return odometry::se3_exp(xi);
 }
 
 /// A scan of box_room() with every firing at T_world_lidar (no motion within the sweep), at

@@ -13,12 +13,7 @@
 namespace saloam::odometry {
 namespace {
 
-// 0.8 m forward and 1 degree per scan; captures without motion inside a sweep.
-Eigen::Isometry3d step() {
-  Vector6d xi;
-  xi << 0.8, 0.0, 0.0, 0.0, 0.0, 0.0174533;
-  return se3_exp(xi);
-}
+Eigen::Isometry3d step() { return test::forward_and_turn(); }
 
 Scan good_scan(int index) {
   return test::box_room_scan(scale_motion(step(), index), static_cast<std::uint64_t>(index));

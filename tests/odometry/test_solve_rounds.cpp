@@ -15,12 +15,7 @@
 namespace saloam::odometry {
 namespace {
 
-// 0.8 m forward and 1 degree per scan.
-Eigen::Isometry3d step() {
-  Vector6d xi;
-  xi << 0.8, 0.0, 0.0, 0.0, 0.0, 0.0174533;
-  return se3_exp(xi);
-}
+Eigen::Isometry3d step() { return test::forward_and_turn(); }
 
 LidarOdometry make_odometry(double reassociate_step_m) {
   LidarOdometryConfig config;
