@@ -162,6 +162,34 @@ TEST_F(SimulatedDrive, TwoRunsGiveTheSamePoses) {
   EXPECT_EQ(slurp(a / "mapped.tum"), slurp(b / "mapped.tum"));
 }
 
+// saloam-run --config takes a saloamd config's method settings: here one solve round where the
+// prediction is right (odometry.frame_to_frame.reassociate_step_m), which the default does not do.
+// A bad value is refused naming the key.
+TEST_F(SimulatedDrive, RunsWithADaemonConfig) {
+  ASSERT_EQ(sim_.status, 0) << sim_.output;
+  const auto config = dir_ / "one_round.yaml";
+  std::ofstream(config) << "odometry:\n  frame_to_frame:\n    reassociate_step_m: 0.03\n";
+  const auto out = run_pipeline("one_round", "--map-format none --config " + config.string() + " --labels " +
+                                                 (dir_ / "drive.labels").string());
+  const std::vector<int> rounds = odometry_rounds(out);
+  ASSERT_GT(rounds.size(), 20U);
+  int one = 0;
+  for (std::size_t k = 2; k < rounds.size(); ++k) one += rounds[k] == 1;
+  // Recorded: all 27 after one round.
+  EXPECT_GE(one, static_cast<int>(rounds.size() - 2) * 3 / 4);
+  const eval::Evaluation e = evaluate(out);
+  EXPECT_LT(e.ape.translation_m.rmse, 0.06);  // the bound of the default's semantic run
+
+  const auto bad = dir_ / "bad.yaml";
+  std::ofstream(bad) << "odometry:\n  frame_to_frame:\n    reassociate_step_m: -1\n";
+  const std::string calib = (env_source() / "config/calibration/hdl64e_s2_nominal.yaml").string();
+  const Command c = run(test::bin_file("saloam-run").string() + " --pcap " + (dir_ / "drive.pcap").string() +
+                        " --calib " + calib + " --model hdl64e-s2 --quiet --map-format none --out " +
+                        (dir_ / "bad").string() + " --config " + bad.string());
+  EXPECT_NE(c.status, 0);
+  EXPECT_NE(c.output.find("odometry.frame_to_frame.reassociate_step_m"), std::string::npos) << c.output;
+}
+
 TEST_F(SimulatedDrive, RefusesASidecarThatDoesNotFit) {
   ASSERT_EQ(sim_.status, 0) << sim_.output;
   // The same sidecar cut after its first scans: the run stops naming the file.

@@ -17,6 +17,7 @@
 #include "core/labeller/label_source_factory.hpp"
 #include "core/map/map_export.hpp"
 #include "core/trajectory/kitti_io.hpp"
+#include "daemon/settings/daemon_config.hpp"
 #include "tools/run/run_report.hpp"
 #include "tools/run/scan_sources.hpp"
 
@@ -27,13 +28,14 @@ namespace pipeline = saloam::pipeline;
 
 struct Options {
   std::string kitti;
+  std::string config;  ///< a saloamd config: its method and labeller settings
   std::string pcap;
   std::string calib;
   std::string model;
   std::string return_mode = "strongest";
   std::string labels;
   std::string truth;
-  std::string mode = "semantic";
+  std::string mode;  ///< empty: the config's (semantic by default)
   std::string pipeline_mode = "lockstep";
   std::string out;
   std::string kitti_calib;
@@ -75,8 +77,9 @@ class Progress {
   double last_s_ = -1.0;
 };
 
-pipeline::PipelineConfig make_config(const Options& o, bool kitti) {
-  pipeline::PipelineConfig config;
+// The method of --config (saloamd's defaults without one), with what the options set over it.
+pipeline::PipelineConfig make_config(const Options& o, const pipeline::PipelineConfig& method, bool kitti) {
+  pipeline::PipelineConfig config = method;
   if (o.mode == "semantic") {
     config.odometry.features.mode = saloam::features::FeatureMode::kSemantic;
   } else if (o.mode == "geometric") {
@@ -93,15 +96,15 @@ pipeline::PipelineConfig make_config(const Options& o, bool kitti) {
   }
   // KITTI scans are motion-compensated and carry no firing times: deskew off (METHOD.md 3).
   if (o.deskew == "auto") {
-    config.odometry.odometry.deskew = !kitti;
+    config.odometry.odometry.deskew = !kitti && config.odometry.odometry.deskew;
   } else if (o.deskew == "on" || o.deskew == "off") {
     config.odometry.odometry.deskew = o.deskew == "on";
   } else {
     throw CLI::ValidationError("--deskew", fmt::format("'{}' is not auto, on or off", o.deskew));
   }
-  config.odometry.features.candidates.movable_as_features = o.movable_features;
-  config.mapping_enabled = !o.no_mapping;
-  config.mapping.dynamic.enabled = !o.no_dynamic_filter;
+  if (o.movable_features) config.odometry.features.candidates.movable_as_features = true;
+  if (o.no_mapping) config.mapping_enabled = false;
+  if (o.no_dynamic_filter) config.mapping.dynamic.enabled = false;
   return config;
 }
 
@@ -113,9 +116,11 @@ std::string chosen_labels(const Options& o) {
 
 // The pipeline's own label source: the rule-based labeller with --labels rules, else none (the
 // scan sources read precomputed labels).
-std::unique_ptr<saloam::semantic::LabelSource> make_labeller(const Options& o) {
+std::unique_ptr<saloam::semantic::LabelSource> make_labeller(const Options& o, std::uint32_t threads) {
   if (chosen_labels(o) != "rules") return nullptr;
-  return std::make_unique<saloam::labeller::RuleBasedSource>();
+  saloam::labeller::LabellerConfig labeller;
+  labeller.threads = threads;
+  return std::make_unique<saloam::labeller::RuleBasedSource>(labeller);
 }
 
 std::unique_ptr<run::ScanSource> make_source(const Options& o) {
@@ -156,13 +161,19 @@ std::unique_ptr<run::ScanSource> make_source(const Options& o) {
   return std::make_unique<run::PcapScans>(config);
 }
 
-int run_all(const Options& o) {
+int run_all(const Options& given) {
+  saloam::settings::DaemonConfig daemon;  // saloamd's defaults, or --config's
+  if (!given.config.empty()) daemon = saloam::settings::load_config(given.config);
+  Options o = given;
+  if (o.mode.empty()) {
+    o.mode = daemon.method.odometry.features.mode == saloam::features::FeatureMode::kSemantic ? "semantic" : "geometric";
+  }
   const bool kitti = !o.kitti.empty();
   if (kitti == !o.pcap.empty()) throw CLI::ValidationError("input", "give exactly one of --kitti and --pcap");
   if (o.map_format != "pcd" && o.map_format != "ply" && o.map_format != "both" && o.map_format != "none") {
     throw CLI::ValidationError("--map-format", fmt::format("'{}' is not pcd, ply, both or none", o.map_format));
   }
-  const pipeline::PipelineConfig config = make_config(o, kitti);
+  const pipeline::PipelineConfig config = make_config(o, daemon.method, kitti);
   std::unique_ptr<run::ScanSource> source = make_source(o);
   std::optional<Eigen::Isometry3d> T_cam_lidar;
   const std::filesystem::path calib_txt = !o.kitti_calib.empty() ? std::filesystem::path(o.kitti_calib)
@@ -176,7 +187,7 @@ int run_all(const Options& o) {
   const std::filesystem::path out_dir = o.out;
   std::filesystem::create_directories(out_dir);
 
-  pipeline::Pipeline pipeline(config, make_labeller(o));
+  pipeline::Pipeline pipeline(config, make_labeller(o, daemon.labels.threads));
   run::RunReport report;
   run::RunSummary summary;
   summary.input = source->describe();
@@ -256,7 +267,11 @@ int main(int argc, char** argv) {
                  "--pcap: label sidecar used only to count ghosts in the map (default: the --labels sidecar, or "
                  "<capture>.labels if it exists)")
       ->check(CLI::ExistingFile);
-  app.add_option("--mode", o.mode, "semantic (S-ALOAM) or geometric (A-LOAM features)")->capture_default_str();
+  app.add_option("--config", o.config,
+                 "a saloamd config (YAML): the run takes its odometry, mapping and pose sections, the pipeline's "
+                 "queue capacities and labels.threads; the options below set theirs over it")
+      ->check(CLI::ExistingFile);
+  app.add_option("--mode", o.mode, "semantic (S-ALOAM) or geometric (A-LOAM features) (default: the config's, semantic)");
   app.add_option("--pipeline", o.pipeline_mode,
                  "lockstep (deterministic: each pose waits for the previous scan's mapping) or realtime")
       ->capture_default_str();
