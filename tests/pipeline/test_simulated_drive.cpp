@@ -1,8 +1,8 @@
 // A short simulated drive (saloam-sim's default urban scene with traffic, 3 s) through
 // saloam-run: the trajectory error stays under the recorded bounds in semantic mode (ground-truth
 // labels from the label sidecar) and geometric mode, ghosts of moving traffic are counted against
-// the sidecar's truth, both modes start at highway speed, runs are deterministic, and a sidecar
-// that does not fit is refused.
+// the sidecar's truth, both modes start at highway speed, runs are deterministic, a saloamd
+// config (--config) sets the method, and a sidecar that does not fit is refused.
 
 #include <gtest/gtest.h>
 
@@ -46,16 +46,19 @@ class SimulatedDrive : public ::testing::Test {
   }
   static void TearDownTestSuite() { std::filesystem::remove_all(dir_); }
 
-  // Runs saloam-run on the capture `drive`.pcap; returns its output folder.
+  // Runs saloam-run on the capture `drive`.pcap into dir_ / name, whatever its exit status.
+  static Command run_saloam_run(const std::string& name, const std::string& options, const std::string& drive = "drive") {
+    const std::string calib = (env_source() / "config/calibration/hdl64e_s2_nominal.yaml").string();
+    return run(test::bin_file("saloam-run").string() + " --pcap " + (dir_ / (drive + ".pcap")).string() + " --calib " +
+               calib + " --model hdl64e-s2 --quiet --out " + (dir_ / name).string() + " " + options);
+  }
+  // The same, expected to succeed; returns its output folder.
   static std::filesystem::path run_pipeline(const std::string& name, const std::string& options, Command* out = nullptr,
                                             const std::string& drive = "drive") {
-    const std::filesystem::path result = dir_ / name;
-    const std::string calib = (env_source() / "config/calibration/hdl64e_s2_nominal.yaml").string();
-    const Command c = run(test::bin_file("saloam-run").string() + " --pcap " + (dir_ / (drive + ".pcap")).string() +
-                          " --calib " + calib + " --model hdl64e-s2 --quiet --out " + result.string() + " " + options);
+    const Command c = run_saloam_run(name, options, drive);
     if (out) *out = c;
     EXPECT_EQ(c.status, 0) << c.output;
-    return result;
+    return dir_ / name;
   }
   static std::filesystem::path env_source() { return test::env_path("SALOAM_SOURCE_DIR"); }
 
@@ -182,10 +185,7 @@ TEST_F(SimulatedDrive, RunsWithADaemonConfig) {
 
   const auto bad = dir_ / "bad.yaml";
   std::ofstream(bad) << "odometry:\n  frame_to_frame:\n    reassociate_step_m: -1\n";
-  const std::string calib = (env_source() / "config/calibration/hdl64e_s2_nominal.yaml").string();
-  const Command c = run(test::bin_file("saloam-run").string() + " --pcap " + (dir_ / "drive.pcap").string() +
-                        " --calib " + calib + " --model hdl64e-s2 --quiet --map-format none --out " +
-                        (dir_ / "bad").string() + " --config " + bad.string());
+  const Command c = run_saloam_run("bad", "--map-format none --config " + bad.string());
   EXPECT_NE(c.status, 0);
   EXPECT_NE(c.output.find("odometry.frame_to_frame.reassociate_step_m"), std::string::npos) << c.output;
 }
@@ -196,10 +196,7 @@ TEST_F(SimulatedDrive, RefusesASidecarThatDoesNotFit) {
   const auto cut = dir_ / "cut.labels";
   std::filesystem::copy_file(dir_ / "drive.labels", cut);
   std::filesystem::resize_file(cut, std::filesystem::file_size(cut) / 3);
-  const std::string calib = (env_source() / "config/calibration/hdl64e_s2_nominal.yaml").string();
-  const Command c = run(test::bin_file("saloam-run").string() + " --pcap " + (dir_ / "drive.pcap").string() +
-                        " --calib " + calib + " --model hdl64e-s2 --quiet --map-format none --out " +
-                        (dir_ / "cut").string() + " --labels " + cut.string());
+  const Command c = run_saloam_run("cut", "--map-format none --labels " + cut.string());
   EXPECT_NE(c.status, 0);
   EXPECT_NE(c.output.find("cut.labels"), std::string::npos) << c.output;
 }
