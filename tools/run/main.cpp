@@ -278,7 +278,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", o.out, "output folder (created)")->required();
   app.add_option("--kitti-calib", o.kitti_calib, "calib.txt for KITTI camera-frame poses (default: SEQ_DIR/calib.txt)");
   app.add_option("--map-format", o.map_format, "pcd, ply, both or none")->capture_default_str();
-  app.add_option("--deskew", o.deskew, "auto (off for KITTI, on for captures), on or off")->capture_default_str();
+  app.add_option("--deskew", o.deskew, "auto (off for KITTI, for captures the config's: on by default), on or off")->capture_default_str();
   app.add_option("--first", o.first, "skip this many scans")->capture_default_str();
   app.add_option("--count", o.count, "process at most this many scans (0 = all)")->capture_default_str();
   app.add_flag("--no-mapping", o.no_mapping, "odometry only");
