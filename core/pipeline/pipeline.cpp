@@ -141,24 +141,34 @@ PipelineStats Pipeline::stats() const {
   return s;
 }
 
-// Labels of a scan pushed without any, from the label source. A scan it cannot label goes on
-// unlabelled (the geometric gates of filter 1 still apply) rather than stopping the pipeline.
-void Pipeline::label(ScanInput& input, ScanResult& result) {
-  result.labels_ms = 0.0;
-  result.label_failed = false;
-  if (input.label_kind != preprocess::LabelKind::kNone || !labels_) return;
+void label_scan(semantic::LabelSource& source, semantic::ScanLabels& scratch, ScanInput& input) {
   const auto start = Clock::now();
+  input.label_failed = false;
   try {
-    labels_->label(input.scan, scan_labels_);
-    input.labels.swap(scan_labels_.words);
-    input.label_kind = scan_labels_.carries_motion ? preprocess::LabelKind::kWithMotion
-                                                   : preprocess::LabelKind::kWithoutMotion;
+    source.label(input.scan, scratch);
+    input.labels.swap(scratch.words);
+    input.label_kind =
+        scratch.carries_motion ? preprocess::LabelKind::kWithMotion : preprocess::LabelKind::kWithoutMotion;
   } catch (const std::exception&) {
     input.labels.clear();
-    result.label_failed = true;
-    label_failures_.fetch_add(1, std::memory_order_relaxed);
+    input.label_kind = preprocess::LabelKind::kNone;
+    input.label_failed = true;
   }
-  result.labels_ms = elapsed_ms(start);
+  input.labels_ms = elapsed_ms(start);
+}
+
+// Labels of a scan pushed without any, from the label source; or the report of the labelling
+// done before the push.
+void Pipeline::label(ScanInput& input, ScanResult& result) {
+  if (input.label_kind == preprocess::LabelKind::kNone && !input.label_failed && labels_) {
+    label_scan(*labels_, scan_labels_, input);
+  }
+  result.labels_ms = input.labels_ms;
+  result.label_failed = input.label_failed;
+  if (input.label_failed) label_failures_.fetch_add(1, std::memory_order_relaxed);
+  // The buffers go round (push() hands them back): the next scan in them starts unreported.
+  input.labels_ms = 0.0;
+  input.label_failed = false;
 }
 
 // The first half of the method on one scan: labels -> filter 1 -> features -> odometry's pose

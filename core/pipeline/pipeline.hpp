@@ -66,7 +66,18 @@ struct ScanInput {
   std::vector<std::uint32_t> truth_labels;
   /// Pipeline::warm_up()'s scan: odometry grows its buffers on it and publishes nothing.
   bool warm_up = false;
+  /// label_scan()'s report, when the scan was labelled before the push: its time, and whether
+  /// the source failed (the scan then goes on unlabelled). Carried into the ScanResult.
+  double labels_ms = 0.0;
+  bool label_failed = false;
 };
+
+/// Labels `input.scan` with `source` (`scratch`: its reusable buffers): fills labels, label_kind,
+/// labels_ms and label_failed. A scan the source cannot label goes on unlabelled (the geometric
+/// gates of filter 1 still apply) rather than stopping the pipeline. The pipeline calls it on the
+/// odometry thread for scans pushed without labels; a caller may call it before push() instead,
+/// on a thread of its own, so that labelling overlaps odometry of the scan before.
+void label_scan(semantic::LabelSource& source, semantic::ScanLabels& scratch, ScanInput& input);
 
 /// What the pipeline publishes for each scan.
 struct ScanResult {

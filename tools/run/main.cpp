@@ -114,8 +114,8 @@ std::string chosen_labels(const Options& o) {
   return !o.kitti.empty() && o.mode == "semantic" ? "gt" : "none";
 }
 
-// The pipeline's own label source: the rule-based labeller with --labels rules, else none (the
-// scan sources read precomputed labels).
+// The rule-based labeller with --labels rules, else none (the scan sources read precomputed
+// labels).
 std::unique_ptr<saloam::semantic::LabelSource> make_labeller(const Options& o, std::uint32_t threads) {
   if (chosen_labels(o) != "rules") return nullptr;
   saloam::labeller::LabellerConfig labeller;
@@ -187,7 +187,13 @@ int run_all(const Options& given) {
   const std::filesystem::path out_dir = o.out;
   std::filesystem::create_directories(out_dir);
 
-  pipeline::Pipeline pipeline(config, make_labeller(o, daemon.labels.threads));
+  pipeline::Pipeline pipeline(config);
+  // The rule-based labeller runs here, on the reader's thread, before each push (as saloamd's
+  // labels thread does): it labels a scan while odometry works on the one before. On the
+  // odometry thread (the pipeline's label source) the two ran in series: 30-31 against 38.7-38.9
+  // scans/s on the default drive, the same poses.
+  const std::unique_ptr<saloam::semantic::LabelSource> labeller = make_labeller(o, daemon.labels.threads);
+  saloam::semantic::ScanLabels label_scratch;
   run::RunReport report;
   run::RunSummary summary;
   summary.input = source->describe();
@@ -210,6 +216,7 @@ int run_all(const Options& given) {
   bool have_truth = false;
   while (source->next(input)) {
     have_truth |= !input.truth_labels.empty();
+    if (labeller) pipeline::label_scan(*labeller, label_scratch, input);
     pipeline.push(input);
     while (pipeline.try_pop(result)) take(result);
     while (pipeline.try_pop_mapping(mapped)) report.add(mapped);
