@@ -307,13 +307,28 @@ class RecordedLabels final : public semantic::LabelSource {
   std::uint64_t failing_;
 };
 
+// Where `labels` labels the scans pushed without labels: the pipeline's source (on the odometry
+// thread), or label_scan() before each push, into one ScanInput that goes round (saloam-run).
+enum class Labelling { kInPipeline, kBeforePush };
+
 std::vector<ScanResult> run_inputs(std::vector<ScanInput> inputs, std::unique_ptr<semantic::LabelSource> labels,
-                                   PipelineStats& stats) {
-  Pipeline pipeline(synthetic_config(), std::move(labels));
+                                   PipelineStats& stats, Labelling where = Labelling::kInPipeline) {
+  const bool before_push = where == Labelling::kBeforePush && labels != nullptr;
+  Pipeline pipeline(synthetic_config(), before_push ? nullptr : std::move(labels));
   std::vector<ScanResult> results;
   ScanResult result;
+  semantic::ScanLabels scratch;
+  ScanInput work;
   for (auto& input : inputs) {
-    pipeline.push(input);
+    if (before_push) {
+      work.scan = input.scan;
+      work.labels = input.labels;
+      work.label_kind = input.label_kind;
+      label_scan(*labels, scratch, work);
+      pipeline.push(work);
+    } else {
+      pipeline.push(input);
+    }
     while (pipeline.try_pop(result)) results.push_back(result);
   }
   pipeline.finish();
@@ -325,7 +340,8 @@ std::vector<ScanResult> run_inputs(std::vector<ScanInput> inputs, std::unique_pt
 
 // Scans pushed without labels are labelled by the pipeline's label source, on the odometry
 // thread, with the same poses as when the same labels are pushed; a scan the source cannot
-// label goes on unlabelled and is counted.
+// label goes on unlabelled and is counted. The same when label_scan() labels them before the
+// push: its time and failure reach the results, and the buffers going round carry neither on.
 TEST(Pipeline, LabelSourceLabelsScansPushedWithoutLabels) {
   constexpr int kScans = 10;
   test::Scene scene = test::Scene::street(kSpeed * kScans * 0.1 + 20.0, 42);
@@ -346,10 +362,26 @@ TEST(Pipeline, LabelSourceLabelsScansPushedWithoutLabels) {
     input.labels.clear();
     input.label_kind = preprocess::LabelKind::kNone;
   }
-  PipelineStats pushed_stats, source_stats, failing_stats;
+  PipelineStats pushed_stats, source_stats, failing_stats, before_stats, failing_before_stats;
   const auto pushed = run_inputs(labelled, nullptr, pushed_stats);
   const auto sourced = run_inputs(bare, std::make_unique<RecordedLabels>(labelled, kScans + 1), source_stats);
   const auto failing = run_inputs(bare, std::make_unique<RecordedLabels>(labelled, 6), failing_stats);
+  const auto before = run_inputs(bare, std::make_unique<RecordedLabels>(labelled, kScans + 1), before_stats,
+                                 Labelling::kBeforePush);
+  const auto failing_before =
+      run_inputs(bare, std::make_unique<RecordedLabels>(labelled, 6), failing_before_stats, Labelling::kBeforePush);
+  ASSERT_EQ(before.size(), static_cast<std::size_t>(kScans));
+  ASSERT_EQ(failing_before.size(), static_cast<std::size_t>(kScans));
+  for (std::size_t k = 0; k < before.size(); ++k) {
+    EXPECT_TRUE(pushed[k].pose.T_world_lidar.matrix() == before[k].pose.T_world_lidar.matrix()) << "scan " << k;
+    EXPECT_TRUE(before[k].labelled);
+    EXPECT_GT(before[k].labels_ms, 0.0);
+    EXPECT_EQ(failing_before[k].label_failed, k == 6) << "scan " << k;
+    EXPECT_EQ(failing_before[k].labelled, k != 6) << "scan " << k;
+    EXPECT_TRUE(failing_before[k].pose.T_world_lidar.matrix() == failing[k].pose.T_world_lidar.matrix()) << "scan " << k;
+  }
+  EXPECT_EQ(before_stats.label_failures, 0U);
+  EXPECT_EQ(failing_before_stats.label_failures, 1U);
   ASSERT_EQ(pushed.size(), static_cast<std::size_t>(kScans));
   ASSERT_EQ(sourced.size(), static_cast<std::size_t>(kScans));
   ASSERT_EQ(failing.size(), static_cast<std::size_t>(kScans));
