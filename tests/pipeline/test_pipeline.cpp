@@ -370,34 +370,35 @@ TEST(Pipeline, LabelSourceLabelsScansPushedWithoutLabels) {
                                  Labelling::kBeforePush);
   const auto failing_before =
       run_inputs(bare, std::make_unique<RecordedLabels>(labelled, 6), failing_before_stats, Labelling::kBeforePush);
-  ASSERT_EQ(before.size(), static_cast<std::size_t>(kScans));
-  ASSERT_EQ(failing_before.size(), static_cast<std::size_t>(kScans));
-  for (std::size_t k = 0; k < before.size(); ++k) {
-    EXPECT_TRUE(pushed[k].pose.T_world_lidar.matrix() == before[k].pose.T_world_lidar.matrix()) << "scan " << k;
-    EXPECT_TRUE(before[k].labelled);
-    EXPECT_GT(before[k].labels_ms, 0.0);
-    EXPECT_EQ(failing_before[k].label_failed, k == 6) << "scan " << k;
-    EXPECT_EQ(failing_before[k].labelled, k != 6) << "scan " << k;
+  ASSERT_EQ(pushed.size(), static_cast<std::size_t>(kScans));
+  for (const ScanResult& r : pushed) {
+    EXPECT_TRUE(r.labelled);
+    EXPECT_EQ(r.labels_ms, 0.0);
+  }
+  // A source that labels every scan gives the poses of the pushed labels and reports its time;
+  // one that fails on scan 6 sends that scan on unlabelled, counts it, and the drive goes on.
+  const auto expect_like_pushed = [&](const std::vector<ScanResult>& sourced_run, const PipelineStats& sourced_stats,
+                                      const std::vector<ScanResult>& failing_run, const PipelineStats& failing_run_stats) {
+    ASSERT_EQ(sourced_run.size(), static_cast<std::size_t>(kScans));
+    ASSERT_EQ(failing_run.size(), static_cast<std::size_t>(kScans));
+    for (std::size_t k = 0; k < pushed.size(); ++k) {
+      EXPECT_TRUE(pushed[k].pose.T_world_lidar.matrix() == sourced_run[k].pose.T_world_lidar.matrix()) << "scan " << k;
+      EXPECT_TRUE(sourced_run[k].labelled);
+      EXPECT_GT(sourced_run[k].labels_ms, 0.0);
+      EXPECT_EQ(failing_run[k].label_failed, k == 6) << "scan " << k;
+      EXPECT_EQ(failing_run[k].labelled, k != 6) << "scan " << k;
+    }
+    EXPECT_EQ(sourced_stats.label_failures, 0U);
+    EXPECT_EQ(failing_run_stats.label_failures, 1U);
+    EXPECT_NE(failing_run.back().pose.status & kPoseValid, 0U);
+    EXPECT_LT((failing_run.back().pose.T_world_lidar.translation() - pushed.back().pose.T_world_lidar.translation()).norm(),
+              0.1);
+  };
+  expect_like_pushed(sourced, source_stats, failing, failing_stats);
+  expect_like_pushed(before, before_stats, failing_before, failing_before_stats);
+  for (std::size_t k = 0; k < failing.size() && k < failing_before.size(); ++k) {
     EXPECT_TRUE(failing_before[k].pose.T_world_lidar.matrix() == failing[k].pose.T_world_lidar.matrix()) << "scan " << k;
   }
-  EXPECT_EQ(before_stats.label_failures, 0U);
-  EXPECT_EQ(failing_before_stats.label_failures, 1U);
-  ASSERT_EQ(pushed.size(), static_cast<std::size_t>(kScans));
-  ASSERT_EQ(sourced.size(), static_cast<std::size_t>(kScans));
-  ASSERT_EQ(failing.size(), static_cast<std::size_t>(kScans));
-  for (std::size_t k = 0; k < pushed.size(); ++k) {
-    EXPECT_TRUE(pushed[k].pose.T_world_lidar.matrix() == sourced[k].pose.T_world_lidar.matrix()) << "scan " << k;
-    EXPECT_TRUE(pushed[k].labelled);
-    EXPECT_EQ(pushed[k].labels_ms, 0.0);
-    EXPECT_TRUE(sourced[k].labelled);
-    EXPECT_GT(sourced[k].labels_ms, 0.0);
-    EXPECT_EQ(failing[k].label_failed, k == 6) << "scan " << k;
-    EXPECT_EQ(failing[k].labelled, k != 6) << "scan " << k;
-  }
-  EXPECT_EQ(source_stats.label_failures, 0U);
-  EXPECT_EQ(failing_stats.label_failures, 1U);
-  EXPECT_NE(failing.back().pose.status & kPoseValid, 0U);
-  EXPECT_LT((failing.back().pose.T_world_lidar.translation() - pushed.back().pose.T_world_lidar.translation()).norm(), 0.1);
 }
 
 // The daemon's SIGUSR1: a map snapshot asked for while the pipeline runs is taken by the
