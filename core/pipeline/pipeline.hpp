@@ -89,7 +89,7 @@ struct ScanResult {
   std::uint64_t correction_index = 0;  ///< the mapped scan whose correction the pose uses
   // Odometry's report on this scan.
   std::uint32_t odometry_status = 0;   ///< odometry::OdometryStatus bits
-  double labels_ms = 0.0;              ///< the pipeline's label source (0 if the labels were pushed)
+  double labels_ms = 0.0;              ///< label_scan()'s time, here or before the push (0 if labels came with the scan)
   odometry::StageTimings odometry_timings;
   odometry::CorrespondenceCounts odometry_correspondences;
   std::uint32_t odometry_rounds = 0;   ///< association + solve rounds (odometry::OdometryOutput::solve_rounds)

@@ -35,6 +35,12 @@ std::uint64_t udp_dropped(const udp_pose::UdpCounters& c) {
   return c.dropped_queue_full + c.dropped_unreachable + c.dropped_other;
 }
 
+// "p50 X ms p99 Y ms max Z ms" of a whole run's histogram, for the exit log.
+std::string run_percentiles(const status::LatencySnapshot& s) {
+  return fmt::format("p50 {:.2f} ms p99 {:.2f} ms max {:.2f} ms", s.quantile_us(0.5) * 1e-3, s.quantile_us(0.99) * 1e-3,
+                     s.quantile_us(1.0) * 1e-3);
+}
+
 pipeline::PipelineConfig pipeline_config(const settings::DaemonConfig& daemon, const RunMode& mode) {
   pipeline::PipelineConfig config = daemon.method;
   config.mode = mode.lossless ? pipeline::PipelineMode::kLockstep : pipeline::PipelineMode::kRealTime;
@@ -405,25 +411,22 @@ void Daemon::log_run_latency() const {
     status::LatencySnapshot s;
     histogram->snapshot(s);
     if (s.total() == 0) continue;
-    text += fmt::format("{}{} p50 {:.2f} ms p99 {:.2f} ms max {:.2f} ms", text.empty() ? "" : ", ", name,
-                        s.quantile_us(0.5) * 1e-3, s.quantile_us(0.99) * 1e-3, s.quantile_us(1.0) * 1e-3);
+    text += fmt::format("{}{} {}", text.empty() ? "" : ", ", name, run_percentiles(s));
   }
   if (!text.empty()) spdlog::info("latency over the run (last packet of a scan -> sent): {}", text);
   status::LatencySnapshot labels;
   label_stage_->label_time().snapshot(labels);
   if (labels.total() != 0) {
-    spdlog::info("labels thread per scan (wall time, labels {}): p50 {:.2f} ms p99 {:.2f} ms max {:.2f} ms",
-                 udp_pose::to_string(labeller_->source()), labels.quantile_us(0.5) * 1e-3, labels.quantile_us(0.99) * 1e-3,
-                 labels.quantile_us(1.0) * 1e-3);
+    spdlog::info("labels thread per scan (wall time, labels {}): {}", udp_pose::to_string(labeller_->source()),
+                 run_percentiles(labels));
   }
   status::LatencySnapshot odometry;
   latency.odometry.snapshot(odometry);
   if (odometry.total() != 0) {
     const auto stats = pipeline_->stats();
-    spdlog::info("odometry thread per scan (wall time, core/pipeline's timings): p50 {:.2f} ms p99 {:.2f} ms max {:.2f} ms; "
+    spdlog::info("odometry thread per scan (wall time, core/pipeline's timings): {}; "
                  "pipeline CPU: odometry {:.2f} s, mapping {:.2f} s for {} scans",
-                 odometry.quantile_us(0.5) * 1e-3, odometry.quantile_us(0.99) * 1e-3, odometry.quantile_us(1.0) * 1e-3,
-                 stats.odometry_cpu_s, stats.mapping_cpu_s, stats.odometry_done);
+                 run_percentiles(odometry), stats.odometry_cpu_s, stats.mapping_cpu_s, stats.odometry_done);
   }
 }
 

@@ -50,7 +50,8 @@ void LabelStage::run(std::stop_token stop) {
       label_failures_.store(label_failures_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
       events_->push(logging::EventCode::kLabelError, static_cast<std::int64_t>(input.scan.sequence), 0, e.what());
     }
-    label_time_.record_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - label_start).count());
+    label_time_.record_ns(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - label_start).count());
     sources_[input.scan.sequence % kSourceHistory].store(static_cast<std::uint8_t>(source), std::memory_order_relaxed);
     last_source_.store(static_cast<std::uint8_t>(source), std::memory_order_relaxed);
     // Lockstep: push waits while odometry is busy. Real time: a full queue refuses the scan.
