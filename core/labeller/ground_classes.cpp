@@ -45,54 +45,79 @@ int window(const std::vector<std::int32_t>& t, int columns, int r0, int r1, int 
 }  // namespace
 
 // Along each ring, the ground height span within curb_radius_m of arc length around every
-// return: sliding-window minimum and maximum (monotonic deques), linear in the returns.
+// return: sliding-window minimum and maximum (monotonic deques), linear in the returns. The
+// ring's arc lengths and heights are gathered first, so that the windows read two sequential
+// arrays; the deques are plain arrays with their ends in locals.
 void GroundClassifier::find_curbs(const range_image::RangeImage& image, std::span<const std::uint8_t> ground) {
   curb_.assign(image.point_count(), 0);
+  std::uint8_t* const curb = curb_.data();
   const auto order = image.order();
   const float radius = config_.curb_radius_m;
+  const float curb_min = config_.curb_min_m;
   for (int r = 0; r < image.rows(); ++r) {
-    ring_ground_.clear();
-    arc_.clear();
-    ring_z_.clear();
-    for (std::uint32_t k = image.row_begin(r); k < image.row_end(r); ++k) {
+    const std::uint32_t begin = image.row_begin(r), end = image.row_end(r);
+    const std::size_t most = end - begin;
+    if (ring_ground_.size() < most) {
+      ring_ground_.resize(most);
+      arc_.resize(most);
+      ring_z_.resize(most);
+      low_.resize(most);
+      high_.resize(most);
+    }
+    std::uint32_t* const index = ring_ground_.data();
+    float* const arc = arc_.data();
+    float* const z = ring_z_.data();
+    std::size_t m = 0;
+    float s = 0.0F, last_x = 0.0F, last_y = 0.0F;
+    for (std::uint32_t k = begin; k < end; ++k) {
       const std::uint32_t i = order[k];
       if (!ground[i]) continue;
-      float s = 0.0F;
-      if (!ring_ground_.empty()) {
-        const std::uint32_t p = ring_ground_.back();
-        const float dx = image.x(i) - image.x(p), dy = image.y(i) - image.y(p);
-        s = arc_.back() + std::sqrt(dx * dx + dy * dy);
+      const float x = image.x(i), y = image.y(i);
+      if (m > 0) {
+        const float dx = x - last_x, dy = y - last_y;
+        s = s + std::sqrt(dx * dx + dy * dy);
       }
-      ring_ground_.push_back(i);
-      arc_.push_back(s);
-      ring_z_.push_back(image.z(i));
+      last_x = x;
+      last_y = y;
+      index[m] = i;
+      arc[m] = s;
+      z[m] = image.z(i);
+      ++m;
     }
-    const std::size_t m = ring_ground_.size();
+    std::uint32_t* const low = low_.data();
+    std::uint32_t* const high = high_.data();
     std::size_t next = 0;  // next return to enter the window
-    std::size_t lo_head = 0, hi_head = 0;
-    low_.clear();
-    high_.clear();
+    std::size_t lo_head = 0, lo_tail = 0, hi_head = 0, hi_tail = 0;
     for (std::size_t k = 0; k < m; ++k) {
-      while (next < m && arc_[next] <= arc_[k] + radius) {
-        const float z = ring_z_[next];
-        while (low_.size() > lo_head && ring_z_[low_.back()] >= z) low_.pop_back();
-        low_.push_back(next);
-        while (high_.size() > hi_head && ring_z_[high_.back()] <= z) high_.pop_back();
-        high_.push_back(next);
+      const float reach = arc[k] + radius;
+      while (next < m && arc[next] <= reach) {
+        const float zn = z[next];
+        while (lo_tail > lo_head && z[low[lo_tail - 1]] >= zn) --lo_tail;
+        low[lo_tail++] = static_cast<std::uint32_t>(next);
+        while (hi_tail > hi_head && z[high[hi_tail - 1]] <= zn) --hi_tail;
+        high[hi_tail++] = static_cast<std::uint32_t>(next);
         ++next;
       }
-      while (arc_[low_[lo_head]] < arc_[k] - radius) ++lo_head;
-      while (arc_[high_[hi_head]] < arc_[k] - radius) ++hi_head;
-      const float span = ring_z_[high_[hi_head]] - ring_z_[low_[lo_head]];
-      curb_[ring_ground_[k]] = span > config_.curb_min_m ? 1 : 0;
+      const float behind = arc[k] - radius;
+      while (arc[low[lo_head]] < behind) ++lo_head;
+      while (arc[high[hi_head]] < behind) ++hi_head;
+      curb[index[k]] = z[high[hi_head]] - z[low[lo_head]] > curb_min ? 1 : 0;
     }
   }
 }
 
+// Breadth-first from the seeds. One byte per point says what growth may do there (kClosed:
+// not ground, terrain or a curb; kOpen: may become road; kRoad), so that each step reads one
+// array instead of four.
 void GroundClassifier::grow_road(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
                                  std::span<const std::uint8_t> terrain) {
-  road_.assign(image.point_count(), 0);
-  level_.assign(image.point_count(), 0.0F);
+  const std::size_t n = image.point_count();
+  state_.resize(n);
+  std::uint8_t* const state = state_.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    state[i] = (ground[i] != 0) & (terrain[i] == 0) & (curb_[i] == 0) ? kOpen : kClosed;
+  }
+  level_.resize(n);  // read only where the growth wrote it
   queue_.clear();
   const auto order = image.order();
   const float half = config_.seed_half_angle_deg * 3.14159265F / 180.0F;
@@ -102,18 +127,19 @@ void GroundClassifier::grow_road(const range_image::RangeImage& image, std::span
       const float a = image.azimuth(i);
       const bool ahead = a < half || a > 2.0F * 3.14159265F - half;
       const bool behind = std::fabs(a - 3.14159265F) < half;
-      if (ground[i] && !terrain[i] && !curb_[i] && (ahead || behind)) {
-        road_[i] = 1;
+      if (state[i] == kOpen && (ahead || behind)) {
+        state[i] = kRoad;
         level_[i] = image.z(i);
         queue_.push_back(i);
       }
     }
   }
   const float ring_gap2 = config_.ring_max_gap_m * config_.ring_max_gap_m;
-  // From road return a to b, horizontal distance `run`: b must be near a's carried road height.
+  // From road return a to open return b, horizontal distance `run`: b must be near a's
+  // carried road height.
   const auto visit = [&](std::uint32_t a, std::uint32_t b, float run) {
-    if (curb_[b] || std::fabs(image.z(b) - level_[a]) >= config_.column_max_step_m + config_.road_slope * run) return;
-    road_[b] = 1;
+    if (std::fabs(image.z(b) - level_[a]) >= config_.column_max_step_m + config_.road_slope * run) return;
+    state[b] = kRoad;
     level_[b] = level_[a] + config_.level_gain * (image.z(b) - level_[a]);
     queue_.push_back(b);
   };
@@ -125,19 +151,23 @@ void GroundClassifier::grow_road(const range_image::RangeImage& image, std::span
     // Along the ring, unless a curb lies between.
     if (k + 1 < end) {
       const std::uint32_t j = order[k + 1];
-      const float dx = image.x(j) - image.x(i), dy = image.y(j) - image.y(i), d2 = dx * dx + dy * dy;
-      if (ground[j] && !terrain[j] && !road_[j] && d2 < ring_gap2) visit(i, j, std::sqrt(d2));
+      if (state[j] == kOpen) {
+        const float dx = image.x(j) - image.x(i), dy = image.y(j) - image.y(i), d2 = dx * dx + dy * dy;
+        if (d2 < ring_gap2) visit(i, j, std::sqrt(d2));
+      }
     }
     if (k > begin) {
       const std::uint32_t j = order[k - 1];
-      const float dx = image.x(j) - image.x(i), dy = image.y(j) - image.y(i), d2 = dx * dx + dy * dy;
-      if (ground[j] && !terrain[j] && !road_[j] && d2 < ring_gap2) visit(i, j, std::sqrt(d2));
+      if (state[j] == kOpen) {
+        const float dx = image.x(j) - image.x(i), dy = image.y(j) - image.y(i), d2 = dx * dx + dy * dy;
+        if (d2 < ring_gap2) visit(i, j, std::sqrt(d2));
+      }
     }
     // Across the rings: the ground returns of the same column above and below, if level.
     for (const int rr : {r - 1, r + 1}) {
       if (rr < 0 || rr >= image.rows()) continue;
       for (std::uint32_t j : image.cell(rr, image.column(i))) {
-        if (!ground[j] || terrain[j] || road_[j]) continue;
+        if (state[j] != kOpen) continue;
         const float run = std::fabs(image.range_xy(j) - image.range_xy(i));
         const float dz = std::fabs(image.z(j) - image.z(i));
         const bool face = dz > config_.step_noise_m && dz > config_.max_step_slope * run;
@@ -168,7 +198,7 @@ void GroundClassifier::classify(const range_image::RangeImage& image, std::span<
   grow_road(image, ground, terrain_);
   for (std::uint32_t i : image.order()) {
     if (!ground[i]) continue;
-    ground_class[i] = terrain_[i] ? semantic::kTerrain : (road_[i] ? semantic::kRoad : semantic::kSidewalk);
+    ground_class[i] = terrain_[i] ? semantic::kTerrain : (state_[i] == kRoad ? semantic::kRoad : semantic::kSidewalk);
   }
 }
 

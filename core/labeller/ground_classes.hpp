@@ -48,16 +48,18 @@ class GroundClassifier {
   void grow_road(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
                  std::span<const std::uint8_t> terrain);
 
+  static constexpr std::uint8_t kClosed = 0, kOpen = 1, kRoad = 2;
+
   GroundClassConfig config_;
-  std::vector<std::uint8_t> curb_;  ///< per point: a curb return
-  std::vector<std::uint8_t> road_;
+  std::vector<std::uint8_t> curb_;   ///< per point: a curb return
+  std::vector<std::uint8_t> state_;  ///< per point: kClosed, kOpen or kRoad (grow_road)
   std::vector<float> level_;  ///< carried road height of road returns
   std::vector<std::uint8_t> terrain_;
   std::vector<std::uint32_t> queue_;
   std::vector<std::uint32_t> ring_ground_;
   std::vector<float> arc_;                  ///< arc length along the ring of ring_ground_
   std::vector<float> ring_z_;               ///< z of ring_ground_, in ring order (read in the windows' loops)
-  std::vector<std::size_t> low_, high_;     ///< sliding-window deques (indices into ring_ground_)
+  std::vector<std::uint32_t> low_, high_;   ///< sliding-window deques (indices into ring_ground_)
   std::vector<std::int32_t> ground_sat_, rough_sat_;  ///< summed-area tables, (rows+1) x (columns+1)
 };
 
