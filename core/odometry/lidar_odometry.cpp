@@ -26,7 +26,7 @@ std::uint32_t to_pose_status(std::uint32_t odometry_status) {
 LidarOdometry::LidarOdometry(LidarOdometryConfig config)
     : config_(config),
       helper_(config.threads >= 2 ? std::make_unique<parallel::HelperThread>("saloam-odom2") : nullptr),
-      filter_(config.filter),
+      filter_(config.filter, helper_.get()),
       extractor_(config.features, helper_.get()),
       frame_to_frame_(config.odometry, helper_.get()) {}
 

@@ -19,8 +19,9 @@ struct LidarOdometryConfig {
   preprocess::FilterConfig filter;
   features::FeatureConfig features;  ///< features.mode chooses semantic or geometric grouping
   OdometryConfig odometry;
-  /// 2: a helper thread takes half of the feature extraction and of the correspondence
-  /// searches, which cuts the pose's latency (same features, same poses); 1: all on the caller.
+  /// 2: a helper thread takes half of filter 1's gates, of the feature extraction and of the
+  /// correspondence searches, which cuts the pose's latency (same features, same poses); 1: all
+  /// on the caller.
   std::uint32_t threads = 2;
 };
 

@@ -8,7 +8,7 @@ namespace saloam::preprocess {
 
 using semantic::semantic_id;
 
-Filter::Filter(FilterConfig config) : config_(config) {
+Filter::Filter(FilterConfig config, parallel::HelperThread* helper) : config_(config), helper_(helper) {
   for (std::size_t id = 0; id < kIdTableSize; ++id) {
     const auto class_id = static_cast<std::uint16_t>(id);
     IdEntry& e = ids_[id];
@@ -60,13 +60,42 @@ FilterResult Filter::run(const Scan& scan, std::span<const std::uint32_t> labels
                          std::vector<LabelledPoint>& out, FilterCounters& counters) {
   out.clear();
   counters = FilterCounters{};
-  counters.input = static_cast<std::uint32_t>(scan.points.size());
+  const std::size_t n = scan.points.size();
+  counters.input = static_cast<std::uint32_t>(n);
   const bool labelled = kind != LabelKind::kNone;
-  if (labelled && labels.size() != scan.points.size()) return FilterResult::kLabelMismatch;
+  if (labelled && labels.size() != n) return FilterResult::kLabelMismatch;
 
+  // The gates in two halves of the scan, the second on the helper into a vector of its own,
+  // appended after: the kept points stay in scan order, as one thread would give them.
+  out.reserve(n);
+  const std::size_t mid = helper_ != nullptr ? n / 2 : n;
+  parallel::fork_join(
+      helper_, [&] { keep(scan, labels, labelled, 0, mid, out, counters); },
+      [&] {
+        helper_part_.clear();
+        helper_counters_ = FilterCounters{};
+        keep(scan, labels, labelled, mid, n, helper_part_, helper_counters_);
+      });
+  out.insert(out.end(), helper_part_.begin(), helper_part_.end());
+  counters.non_finite += helper_counters_.non_finite;
+  counters.duplicate_return += helper_counters_.duplicate_return;
+  counters.too_close += helper_counters_.too_close;
+  counters.too_far += helper_counters_.too_far;
+  counters.outlier += helper_counters_.outlier;
+  counters.unlabeled += helper_counters_.unlabeled;
+  counters.unknown_label += helper_counters_.unknown_label;
+  counters.moving += helper_counters_.moving;
+
+  if (kind == LabelKind::kWithoutMotion) cluster_movable(out, counters);
+  counters.kept = static_cast<std::uint32_t>(out.size());
+  return FilterResult::kOk;
+}
+
+void Filter::keep(const Scan& scan, std::span<const std::uint32_t> labels, bool labelled, std::size_t begin,
+                  std::size_t end, std::vector<LabelledPoint>& out, FilterCounters& counters) const {
   const float per_ns = scan.duration_ns > 0 ? 1.0F / static_cast<float>(scan.duration_ns) : 0.0F;
-  out.reserve(scan.points.size());
-  for (std::size_t i = 0; i < scan.points.size(); ++i) {
+  out.reserve(end - begin);
+  for (std::size_t i = begin; i < end; ++i) {
     const LidarPoint& p = scan.points[i];
     if (!keep_geometry(p, counters)) continue;
     const std::uint32_t word = labelled ? labels[i] : 0U;
@@ -81,9 +110,6 @@ FilterResult Filter::run(const Scan& scan, std::span<const std::uint32_t> labels
     q.ring = p.ring;
     q.group = labelled ? entry(semantic_id(word)).group : semantic::LabelGroup::kInvalid;
   }
-  if (kind == LabelKind::kWithoutMotion) cluster_movable(out, counters);
-  counters.kept = static_cast<std::uint32_t>(out.size());
-  return FilterResult::kOk;
 }
 
 // Labels without motion: a parked and a passing car are both "car". Movable points are

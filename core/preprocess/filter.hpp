@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "core/parallel/helper_thread.hpp"
 #include "core/preprocess/euclidean_clusters.hpp"
 #include "core/preprocess/filter_counters.hpp"
 #include "core/preprocess/labelled_point.hpp"
@@ -40,7 +41,8 @@ enum class FilterResult : std::uint8_t {
 
 class Filter {
  public:
-  explicit Filter(FilterConfig config = {});
+  /// With a `helper`, each scan's gates run in two halves, one on it (the same result).
+  explicit Filter(FilterConfig config = {}, parallel::HelperThread* helper = nullptr);
   const FilterConfig& config() const { return config_; }
 
   /// Keeps the usable points of `scan` in `out` (scan order), with labels when `kind` is not
@@ -49,6 +51,9 @@ class Filter {
                    std::vector<LabelledPoint>& out, FilterCounters& counters);
 
  private:
+  /// Appends the points [begin, end) of `scan` that pass the gates to `out`, counting the others.
+  void keep(const Scan& scan, std::span<const std::uint32_t> labels, bool labelled, std::size_t begin,
+            std::size_t end, std::vector<LabelledPoint>& out, FilterCounters& counters) const;
   bool keep_geometry(const LidarPoint& p, FilterCounters& counters) const;
   bool keep_label(std::uint16_t id, FilterCounters& counters) const;
   void cluster_movable(std::vector<LabelledPoint>& points, FilterCounters& counters);
@@ -65,6 +70,7 @@ class Filter {
   const IdEntry& entry(std::uint16_t id) const { return ids_[id < kIdTableSize ? id : 2]; }  // 2: never a class
 
   FilterConfig config_;
+  parallel::HelperThread* helper_;
   std::array<IdEntry, kIdTableSize> ids_{};
   EuclideanClusters clusters_;
   // Scratch, reused from scan to scan: movable points, their positions in `out`, and the
@@ -72,6 +78,9 @@ class Filter {
   std::vector<LabelledPoint> movable_points_;
   std::vector<std::uint32_t> movable_index_;
   std::vector<std::uint16_t> cluster_number_;
+  // The helper's half of the kept points and its counts.
+  std::vector<LabelledPoint> helper_part_;
+  FilterCounters helper_counters_;
 };
 
 }  // namespace saloam::preprocess

@@ -1,1 +1,1 @@
-saloam_add_test(test_filter SOURCES test_filter.cpp LIBS saloam_preprocess saloam_kitti LABELS asan)
+saloam_add_test(test_filter SOURCES test_filter.cpp LIBS saloam_preprocess saloam_kitti LABELS asan tsan)

@@ -1,6 +1,6 @@
 // Filter 1 (METHOD.md section 1): geometric gates, label rules for labels with and without
-// motion, counters that account for every point, clustering against a brute-force reference,
-// and the real labelled KITTI frame.
+// motion, counters that account for every point, the same result with a helper thread,
+// clustering against a brute-force reference, and the real labelled KITTI frame.
 
 #include <gtest/gtest.h>
 
@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/kitti/kitti_scan.hpp"
+#include "core/parallel/helper_thread.hpp"
 #include "core/preprocess/euclidean_clusters.hpp"
 #include "core/preprocess/filter.hpp"
 #include "tests/support/test_data.hpp"
@@ -29,6 +30,42 @@ LidarPoint at(float x, float y, float z, std::uint8_t ring = 0) {
 std::uint32_t dropped(const FilterCounters& c) {
   return c.non_finite + c.duplicate_return + c.too_close + c.too_far + c.outlier + c.unlabeled + c.unknown_label +
          c.moving + c.tiny_movable_cluster;
+}
+
+// Filter 1 with a helper thread (each scan's gates in two halves) keeps the same points in
+// the same order, with the same counts, as on one thread.
+void expect_same_with_helper(const Scan& scan, std::span<const std::uint32_t> labels, LabelKind kind) {
+  parallel::HelperThread helper("test-filter2");
+  Filter alone, halves(FilterConfig{}, &helper);
+  std::vector<LabelledPoint> a, b;
+  FilterCounters ca, cb;
+  ASSERT_EQ(alone.run(scan, labels, kind, a, ca), halves.run(scan, labels, kind, b, cb));
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].source_index, b[i].source_index) << i;
+    ASSERT_EQ(a[i].x_m, b[i].x_m);
+    ASSERT_EQ(a[i].y_m, b[i].y_m);
+    ASSERT_EQ(a[i].z_m, b[i].z_m);
+    ASSERT_EQ(a[i].sweep_fraction, b[i].sweep_fraction);
+    ASSERT_EQ(a[i].label, b[i].label);
+    ASSERT_EQ(a[i].ring, b[i].ring);
+    ASSERT_EQ(a[i].group, b[i].group);
+    ASSERT_EQ(a[i].movable_cluster, b[i].movable_cluster);
+    ASSERT_EQ(a[i].flags, b[i].flags);
+  }
+  EXPECT_EQ(ca.input, cb.input);
+  EXPECT_EQ(ca.kept, cb.kept);
+  EXPECT_EQ(ca.non_finite, cb.non_finite);
+  EXPECT_EQ(ca.duplicate_return, cb.duplicate_return);
+  EXPECT_EQ(ca.too_close, cb.too_close);
+  EXPECT_EQ(ca.too_far, cb.too_far);
+  EXPECT_EQ(ca.outlier, cb.outlier);
+  EXPECT_EQ(ca.unlabeled, cb.unlabeled);
+  EXPECT_EQ(ca.unknown_label, cb.unknown_label);
+  EXPECT_EQ(ca.moving, cb.moving);
+  EXPECT_EQ(ca.tiny_movable_cluster, cb.tiny_movable_cluster);
+  EXPECT_EQ(ca.movable_clusters, cb.movable_clusters);
+  EXPECT_EQ(ca.movable_undecided, cb.movable_undecided);
 }
 
 TEST(Filter, GeometricGates) {
@@ -57,6 +94,7 @@ TEST(Filter, GeometricGates) {
   EXPECT_EQ(counters.non_finite, 2U);
   EXPECT_EQ(counters.duplicate_return, 2U);
   EXPECT_EQ(counters.input, counters.kept + dropped(counters));
+  expect_same_with_helper(scan, {}, LabelKind::kNone);
 
   // A scan without per-point times: every point at the scan end.
   scan.duration_ns = 0;
@@ -88,6 +126,7 @@ TEST(Filter, LabelsWithMotion) {
   EXPECT_EQ(counters.moving, 1U);
   EXPECT_EQ(counters.unknown_label, 2U);
   EXPECT_EQ(counters.input, counters.kept + dropped(counters));
+  expect_same_with_helper(scan, labels, LabelKind::kWithMotion);
 
   FilterConfig keep_unlabeled;
   keep_unlabeled.drop_unlabeled = false;
@@ -144,6 +183,7 @@ TEST(Filter, LabelsWithoutMotionClusterMovablePoints) {
   EXPECT_EQ(kept[400].movable_cluster, 0);
   EXPECT_EQ(kept[400].flags, 0);
   EXPECT_EQ(counters.input, counters.kept + dropped(counters));
+  expect_same_with_helper(scan, labels, LabelKind::kWithoutMotion);
 }
 
 // Brute-force single linkage for the comparison.
@@ -225,6 +265,9 @@ TEST(Filter, RealLabelledKittiFrame) {
   EXPECT_EQ(without_motion.input, without_motion.kept + dropped(without_motion));
   EXPECT_GE(without_motion.movable_clusters, 5U);  // 13 labelled car instances, some within 5 m or tiny
   EXPECT_GT(without_motion.movable_undecided, 1000U);
+  expect_same_with_helper(scan, labels, LabelKind::kWithMotion);
+  expect_same_with_helper(scan, labels, LabelKind::kWithoutMotion);
+  expect_same_with_helper(scan, {}, LabelKind::kNone);
 }
 
 }  // namespace
