@@ -1,5 +1,7 @@
 #include "daemon/app/daemon.hpp"
 
+#include <algorithm>
+#include <bit>
 #include <cstdlib>
 #include <cstring>
 
@@ -18,6 +20,13 @@
 
 namespace saloam::app {
 namespace {
+
+// The scans' point buffers the pipeline keeps once it has run: one in each slot of its input
+// and mapping queues (a push swaps buffers with the slot), odometry's and mapping's, and the
+// one odometry hands over.
+std::size_t pipeline_buffers(const pipeline::PipelineConfig& method) {
+  return method.input_capacity + method.mapping_capacity + 3;
+}
 
 constexpr std::int64_t kMs = 1'000'000;
 
@@ -66,8 +75,10 @@ Daemon::Daemon(settings::DaemonConfig config)
       start_ns_(monotonic_ns()),
       packets_(config_.input.ring_packets, mode_.lossless ? ring::FullPolicy::kDropNewest : config_.input.ring_policy),
       scans_(config_.pipeline.scan_queue, ring::FullPolicy::kDropNewest),
-      // One buffer comes back per scan pushed and the decoder takes one per scan: a few suffice.
-      spare_buffers_(config_.pipeline.scan_queue, ring::FullPolicy::kDropNewest),
+      // Room for the buffers warm_up() makes, and then one back per scan pushed (the decoder
+      // takes one per scan).
+      spare_buffers_(std::bit_ceil(std::max<std::size_t>(config_.pipeline.scan_queue, pipeline_buffers(config_.method) + 1)),
+                     ring::FullPolicy::kDropNewest),
       receiver_events_(config_.logging.event_ring, "receiver"),
       decoder_events_(config_.logging.event_ring, "decoder"),
       labels_events_(config_.logging.event_ring, "labeller"),
@@ -176,10 +187,18 @@ void Daemon::warm_up() {
   input.scan = warm_up_scan(calibration_);
   labeller_->warm_up(input.scan, input.labels, input.label_kind);
   const double labels_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  const std::size_t points = input.scan.points.size();
+  const std::size_t points_made = input.scan.points.size();
   const bool labelled = input.label_kind != preprocess::LabelKind::kNone;
   pipeline_->warm_up(input);  // odometry's part runs on its thread, before the first scan (`input` is swapped)
-  spdlog::info("warm-up: a full revolution of {} points, {} in {:.0f} ms, handed to odometry", points,
+  // Point buffers for as many scans as the pipeline keeps: the decoder's first scans fill these
+  // instead of fresh ones, each ~5 MB to map and to fault in (memory locked: to populate) on
+  // the decoder's thread while the labeller works beside it.
+  for (std::size_t k = 0; k < pipeline_buffers(config_.method); ++k) {
+    std::vector<LidarPoint> points(std::max<std::size_t>(config_.assembler.reserve_points, points_made));
+    points.clear();  // the capacity, touched
+    spare_buffers_.try_push(std::move(points));
+  }
+  spdlog::info("warm-up: a full revolution of {} points, {} in {:.0f} ms, handed to odometry", points_made,
                labelled ? "made and labelled" : "made (no labeller to warm up)", labels_ms);
 }
 

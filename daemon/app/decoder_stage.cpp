@@ -71,7 +71,8 @@ void DecoderStage::run(std::stop_token stop) {
     control_->beat(stop, *events_);
     // Read the flag before draining: everything pushed before it was set is then in the ring.
     const bool upstream_done = upstream_->finished();
-    if (spares_->try_pop(spare_)) assembler_->recycle(std::move(spare_));
+    // One spare at a time: the others wait in the ring (a second one handed over would be freed).
+    if (!assembler_->has_spare() && spares_->try_pop(spare_)) assembler_->recycle(std::move(spare_));
     std::size_t n = 0;
     while (n < kPacketsPerIteration && packets_->try_pop(packet)) {
       ++n;

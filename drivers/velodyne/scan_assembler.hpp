@@ -67,6 +67,8 @@ class ScanAssembler {
   /// (cleared, capacity kept) instead of a fresh allocation, whose ~5 MB of untouched pages
   /// would otherwise be faulted in point by point on the packet thread.
   void recycle(std::vector<LidarPoint>&& points);
+  /// A recycled buffer waits for the next scan.
+  bool has_spare() const { return spare_points_.capacity() > 0; }
 
   std::uint64_t scans_emitted() const { return next_sequence_; }
   std::uint64_t partial_scans_dropped() const { return partial_scans_dropped_; }

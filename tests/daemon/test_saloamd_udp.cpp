@@ -87,9 +87,9 @@ TEST(SaloamdUdp, ReplayThroughTheDaemonToTheListener) {
   EXPECT_EQ(published + odometry_drops, scans) << log;
   EXPECT_GE(published, scans / 2) << log;
   EXPECT_EQ(number_after(log, "stopped in [0-9]+ ms: "), written.packets) << "every packet received";
-  // Scan buffers go round: only the first scans, until the pipeline's queues and stages (which
-  // hold about ten in flight) hand one back, fill a fresh one.
-  EXPECT_GE(number_after(log, "lost\\); ") + 12, scans) << log;
+  // Scan buffers go round, and the warm-up makes as many as the pipeline's queues and stages
+  // keep: every scan fills one made before it, none is allocated on the decoder's thread.
+  EXPECT_EQ(number_after(log, "lost\\); "), scans) << log;
   EXPECT_NE(log.find("shutdown: map saved to " + map_file.string()), std::string::npos) << log;
   EXPECT_GE(map::read_map(map_file).size(), usr1_points);  // scans still queued may be mapped after it
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {

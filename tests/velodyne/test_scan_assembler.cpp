@@ -125,9 +125,12 @@ TEST(ScanAssembler, RecycledBufferCarriesTheNextScan) {
       std::vector<LidarPoint> old = recycled.front().points;  // a copy, full of scan 0's points
       old.reserve(400000);  // more than the assembler reserves for a scan: no reallocation
       recycled_data = old.data();
+      EXPECT_FALSE(assembler.has_spare());
       assembler.recycle(std::move(old));
+      EXPECT_TRUE(assembler.has_spare());
     }
   }
+  EXPECT_FALSE(assembler.has_spare());  // scan 2 took it
   reference.finish();
   assembler.finish();
   ASSERT_EQ(recycled.size(), plain.scans.size());
