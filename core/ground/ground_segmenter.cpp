@@ -66,8 +66,8 @@ GroundSegmenter::GroundSegmenter(const GroundConfig& config, parallel::HelperThr
 // slopes better on synthetic ground but cost 0.05-0.1 F1 on the real KITTI scans.)
 float GroundSegmenter::seed_height(const range_image::RangeImage& image, std::span<const std::uint32_t> points,
                                    std::vector<float>& z) const {
-  z.clear();
-  for (std::uint32_t i : points) z.push_back(image.z(i));
+  z.resize(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) z[k] = image.z(points[k]);
   if (z.empty()) return std::numeric_limits<float>::quiet_NaN();
   const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(config_.seed_points), z.size());
   std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(k - 1), z.end());
@@ -84,12 +84,15 @@ void GroundSegmenter::fit_bin(const range_image::RangeImage& image, int bin, con
   fit.valid = false;
   fit.inliers.clear();
   // Returns far below the ground of the inner ring are reflections: never seeds nor ground.
-  candidates.clear();
+  // Written by index, as the inliers below (so that the loop makes no call).
+  candidates.resize(points.size());
+  std::size_t kept = 0;
   for (std::uint32_t i : points) {
     const float floor_z = prior.height_at(image.x(i), image.y(i), image.range_xy(i)) - config_.seed_floor_m -
                           config_.seed_floor_per_m * image.range_xy(i);
-    if (image.z(i) >= floor_z) candidates.push_back(i);
+    if (image.z(i) >= floor_z) candidates[kept++] = i;
   }
+  candidates.resize(kept);
 
   // R-VPF: near the sensor the lowest points of a bin can be the foot of a wall; peel off
   // vertical planes found among them before fitting the ground.
@@ -106,12 +109,14 @@ void GroundSegmenter::fit_bin(const range_image::RangeImage& image, int bin, con
       if (m.n < 3.0) break;
       const Plane wall = fit_plane(m);
       if (wall.normal.z() >= config_.min_uprightness) break;
-      scratch.kept.clear();
+      scratch.kept.resize(candidates.size());
+      std::size_t off_wall = 0;
       for (std::uint32_t i : candidates) {
         if (std::fabs(wall.signed_distance(image.x(i), image.y(i), image.z(i))) >= config_.wall_inlier_distance_m) {
-          scratch.kept.push_back(i);
+          scratch.kept[off_wall++] = i;
         }
       }
+      scratch.kept.resize(off_wall);
       candidates.swap(scratch.kept);
     }
   }
@@ -130,13 +135,19 @@ void GroundSegmenter::fit_bin(const range_image::RangeImage& image, int bin, con
   Plane plane = fit_plane(seeds);
   for (int it = 0; it < config_.fit_iterations; ++it) {
     Moments m;
-    fit.inliers.clear();
+    // Inliers written by index, not pushed: with no call in the loop the compiler keeps the
+    // image's arrays and the moments' sums in registers (a push_back may allocate, so they went
+    // to memory and back for every point).
+    fit.inliers.resize(candidates.size());
+    std::uint32_t* const inliers = fit.inliers.data();
+    std::size_t count = 0;
     for (std::uint32_t i : candidates) {
       if (plane.signed_distance(image.x(i), image.y(i), image.z(i)) < config_.inlier_distance_m) {
         m.add(image.x(i), image.y(i), image.z(i));
-        fit.inliers.push_back(i);
+        inliers[count++] = i;
       }
     }
+    fit.inliers.resize(count);
     if (m.n < 3.0) break;
     plane = fit_plane(m);
   }

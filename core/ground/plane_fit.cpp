@@ -29,11 +29,6 @@ Eigen::Matrix3d Moments::covariance() const {
   return c;
 }
 
-float Plane::height_at(float x, float y) const {
-  if (normal.z() < 1e-3F) return -d;
-  return -(normal.x() * x + normal.y() * y + d) / normal.z();
-}
-
 Plane fit_plane(const Moments& m) {
   Plane plane;
   plane.count = static_cast<int>(m.n);

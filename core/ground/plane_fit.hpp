@@ -34,8 +34,12 @@ struct Plane {
   int count = 0;
 
   float signed_distance(float x, float y, float z) const { return normal.x() * x + normal.y() * y + normal.z() * z + d; }
-  /// Height of the plane at (x, y); -d for a vertical plane.
-  float height_at(float x, float y) const;
+  /// Height of the plane at (x, y); -d for a vertical plane. Inline: the ground's per-point
+  /// loops call it.
+  float height_at(float x, float y) const {
+    if (normal.z() < 1e-3F) return -d;
+    return -(normal.x() * x + normal.y() * y + d) / normal.z();
+  }
 };
 
 /// The PCA plane of the moments (count must be >= 1).
