@@ -19,7 +19,9 @@ RangeClustering::RangeClustering(const ClusteringConfig& config, parallel::Helpe
   cos_bend_ = std::cos(config.max_bend_deg * std::numbers::pi_v<float> / 180.0F);
 }
 
-bool RangeClustering::continues(const range_image::RangeImage& image, std::uint32_t h, std::uint32_t a,
+// The tests and the union-find below are forced inline into link_row(), their one caller: as
+// calls (GCC kept them out of line) they cost the loop its registers, 11 % of the clustering.
+[[gnu::always_inline]] inline bool RangeClustering::continues(const range_image::RangeImage& image, std::uint32_t h, std::uint32_t a,
                                 std::uint32_t b) const {
   const float ux = image.x(a) - image.x(h), uy = image.y(a) - image.y(h), uz = image.z(a) - image.z(h);
   const float vx = image.x(b) - image.x(a), vy = image.y(b) - image.y(a), vz = image.z(b) - image.z(a);
@@ -34,7 +36,7 @@ bool RangeClustering::continues(const range_image::RangeImage& image, std::uint3
 // beta is the angle at the farther point p between its ray and the segment to the nearer q:
 // tan(beta) = d_q sin(alpha) / (d_p - d_q cos(alpha)); multiplying both parts by d_p gives
 // |p x q| / (|p|^2 - p . q), free of trigonometry.
-bool RangeClustering::connected(const range_image::RangeImage& image, std::uint32_t a, std::uint32_t b) const {
+[[gnu::always_inline]] inline bool RangeClustering::connected(const range_image::RangeImage& image, std::uint32_t a, std::uint32_t b) const {
   std::uint32_t far = a, near = b;
   if (image.range(b) > image.range(a)) std::swap(far, near);
   const float px = image.x(far), py = image.y(far), pz = image.z(far);
@@ -50,7 +52,7 @@ bool RangeClustering::connected(const range_image::RangeImage& image, std::uint3
   return den <= 0.0F || cross2 > tan_beta_ * tan_beta_ * den * den;
 }
 
-std::uint32_t RangeClustering::find(std::uint32_t i) {
+[[gnu::always_inline]] inline std::uint32_t RangeClustering::find(std::uint32_t i) {
   while (parent_[i] != i) {
     parent_[i] = parent_[parent_[i]];
     i = parent_[i];
@@ -58,7 +60,7 @@ std::uint32_t RangeClustering::find(std::uint32_t i) {
   return i;
 }
 
-void RangeClustering::unite(std::uint32_t a, std::uint32_t b) {
+[[gnu::always_inline]] inline void RangeClustering::unite(std::uint32_t a, std::uint32_t b) {
   a = find(a);
   b = find(b);
   if (a == b) return;
