@@ -118,7 +118,11 @@ void GroundClassifier::grow_road(const range_image::RangeImage& image, std::span
     state[i] = (ground[i] != 0) & (terrain[i] == 0) & (curb_[i] == 0) ? kOpen : kClosed;
   }
   level_.resize(n);  // read only where the growth wrote it
-  queue_.clear();
+  // Each return enters the queue once at most (it is road from then on): a queue of n, written
+  // by index, so that the growth's loop makes no call.
+  queue_.resize(n);
+  std::uint32_t* const queue = queue_.data();
+  std::size_t tail = 0;
   const auto order = image.order();
   const float half = config_.seed_half_angle_deg * 3.14159265F / 180.0F;
   for (int r = 0; r < std::min(config_.seed_rings, image.rows()); ++r) {
@@ -130,7 +134,7 @@ void GroundClassifier::grow_road(const range_image::RangeImage& image, std::span
       if (state[i] == kOpen && (ahead || behind)) {
         state[i] = kRoad;
         level_[i] = image.z(i);
-        queue_.push_back(i);
+        queue[tail++] = i;
       }
     }
   }
@@ -141,10 +145,10 @@ void GroundClassifier::grow_road(const range_image::RangeImage& image, std::span
     if (std::fabs(image.z(b) - level_[a]) >= config_.column_max_step_m + config_.road_slope * run) return;
     state[b] = kRoad;
     level_[b] = level_[a] + config_.level_gain * (image.z(b) - level_[a]);
-    queue_.push_back(b);
+    queue[tail++] = b;
   };
-  for (std::size_t head = 0; head < queue_.size(); ++head) {
-    const std::uint32_t i = queue_[head];
+  for (std::size_t head = 0; head < tail; ++head) {
+    const std::uint32_t i = queue[head];
     const int r = image.row(i);
     const std::uint32_t begin = image.row_begin(r), end = image.row_end(r);
     const std::uint32_t k = image.position(i);
