@@ -153,20 +153,13 @@ void GroundClassifier::grow_road(const range_image::RangeImage& image, std::span
     const std::uint32_t begin = image.row_begin(r), end = image.row_end(r);
     const std::uint32_t k = image.position(i);
     // Along the ring, unless a curb lies between.
-    if (k + 1 < end) {
-      const std::uint32_t j = order[k + 1];
-      if (state[j] == kOpen) {
-        const float dx = image.x(j) - image.x(i), dy = image.y(j) - image.y(i), d2 = dx * dx + dy * dy;
-        if (d2 < ring_gap2) visit(i, j, std::sqrt(d2));
-      }
-    }
-    if (k > begin) {
-      const std::uint32_t j = order[k - 1];
-      if (state[j] == kOpen) {
-        const float dx = image.x(j) - image.x(i), dy = image.y(j) - image.y(i), d2 = dx * dx + dy * dy;
-        if (d2 < ring_gap2) visit(i, j, std::sqrt(d2));
-      }
-    }
+    const auto along = [&](std::uint32_t j) {
+      if (state[j] != kOpen) return;
+      const float dx = image.x(j) - image.x(i), dy = image.y(j) - image.y(i), d2 = dx * dx + dy * dy;
+      if (d2 < ring_gap2) visit(i, j, std::sqrt(d2));
+    };
+    if (k + 1 < end) along(order[k + 1]);
+    if (k > begin) along(order[k - 1]);
     // Across the rings: the ground returns of the same column above and below, if level.
     for (const int rr : {r - 1, r + 1}) {
       if (rr < 0 || rr >= image.rows()) continue;

@@ -77,14 +77,7 @@ FilterResult Filter::run(const Scan& scan, std::span<const std::uint32_t> labels
         keep(scan, labels, labelled, mid, n, helper_part_, helper_counters_);
       });
   out.insert(out.end(), helper_part_.begin(), helper_part_.end());
-  counters.non_finite += helper_counters_.non_finite;
-  counters.duplicate_return += helper_counters_.duplicate_return;
-  counters.too_close += helper_counters_.too_close;
-  counters.too_far += helper_counters_.too_far;
-  counters.outlier += helper_counters_.outlier;
-  counters.unlabeled += helper_counters_.unlabeled;
-  counters.unknown_label += helper_counters_.unknown_label;
-  counters.moving += helper_counters_.moving;
+  counters += helper_counters_;  // keep() counts only what it dropped
 
   if (kind == LabelKind::kWithoutMotion) cluster_movable(out, counters);
   counters.kept = static_cast<std::uint32_t>(out.size());

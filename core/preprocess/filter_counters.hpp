@@ -19,6 +19,25 @@ struct FilterCounters {
   std::uint32_t tiny_movable_cluster = 0;  ///< movable points in clusters below the minimum size
   std::uint32_t movable_clusters = 0;      ///< movable clusters kept (labels without motion)
   std::uint32_t movable_undecided = 0;     ///< points in those clusters (marked kMovableUndecided)
+
+  bool operator==(const FilterCounters&) const = default;
+  /// Adds another part's counts (filter 1 in halves).
+  FilterCounters& operator+=(const FilterCounters& o) {
+    input += o.input;
+    kept += o.kept;
+    non_finite += o.non_finite;
+    duplicate_return += o.duplicate_return;
+    too_close += o.too_close;
+    too_far += o.too_far;
+    outlier += o.outlier;
+    unlabeled += o.unlabeled;
+    unknown_label += o.unknown_label;
+    moving += o.moving;
+    tiny_movable_cluster += o.tiny_movable_cluster;
+    movable_clusters += o.movable_clusters;
+    movable_undecided += o.movable_undecided;
+    return *this;
+  }
 };
 
 }  // namespace saloam::preprocess

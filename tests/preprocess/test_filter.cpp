@@ -53,19 +53,7 @@ void expect_same_with_helper(const Scan& scan, std::span<const std::uint32_t> la
     ASSERT_EQ(a[i].movable_cluster, b[i].movable_cluster);
     ASSERT_EQ(a[i].flags, b[i].flags);
   }
-  EXPECT_EQ(ca.input, cb.input);
-  EXPECT_EQ(ca.kept, cb.kept);
-  EXPECT_EQ(ca.non_finite, cb.non_finite);
-  EXPECT_EQ(ca.duplicate_return, cb.duplicate_return);
-  EXPECT_EQ(ca.too_close, cb.too_close);
-  EXPECT_EQ(ca.too_far, cb.too_far);
-  EXPECT_EQ(ca.outlier, cb.outlier);
-  EXPECT_EQ(ca.unlabeled, cb.unlabeled);
-  EXPECT_EQ(ca.unknown_label, cb.unknown_label);
-  EXPECT_EQ(ca.moving, cb.moving);
-  EXPECT_EQ(ca.tiny_movable_cluster, cb.tiny_movable_cluster);
-  EXPECT_EQ(ca.movable_clusters, cb.movable_clusters);
-  EXPECT_EQ(ca.movable_undecided, cb.movable_undecided);
+  EXPECT_EQ(ca, cb);  // every count
 }
 
 TEST(Filter, GeometricGates) {
