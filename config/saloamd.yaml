@@ -123,9 +123,9 @@ labels:
 
 # The method's first half: filter 1, features, scan-to-scan odometry (docs/odometry.md).
 odometry:
-  # 2: a helper thread extracts half of the rings' features and searches half of the
-  # correspondences, which cuts the pose's latency (same features and poses); 1: all on the
-  # odometry thread. Range: 1 to 2. Default: 2.
+  # 2: a helper thread takes half of filter 1's gates, of the rings' features and of the
+  # correspondence searches, which cuts the pose's latency (same features and poses); 1: all on
+  # the odometry thread. Range: 1 to 2. Default: 2.
   threads: 2
 
   # Filter 1: range gates and labels (core/preprocess).

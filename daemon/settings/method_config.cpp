@@ -167,8 +167,8 @@ void bind_pose(ConfigVisitor& v, pipeline::PoseComposerConfig& c) {
 
 void bind_odometry(ConfigVisitor& v, odometry::LidarOdometryConfig& c) {
   v.value("threads", c.threads, 1U, 2U,
-          "2: a helper thread extracts half of the rings' features and searches half of the correspondences, "
-          "which cuts the pose's latency (same features and poses); 1: all on the odometry thread");
+          "2: a helper thread takes half of filter 1's gates, of the rings' features and of the correspondence "
+          "searches, which cuts the pose's latency (same features and poses); 1: all on the odometry thread");
   v.section("filter", "Filter 1: range gates and labels (core/preprocess).", [&](ConfigVisitor& s) { bind_filter(s, c.filter); });
   v.section("features", "Edge and plane features (core/features).", [&](ConfigVisitor& s) { bind_features(s, c.features); });
   v.section("frame_to_frame", "Scan-to-scan odometry (core/odometry).",
