@@ -21,8 +21,8 @@ RangeClustering::RangeClustering(const ClusteringConfig& config, parallel::Helpe
 
 // The tests and the union-find below are forced inline into link_row(), their one caller: as
 // calls (GCC kept them out of line) they cost the loop its registers, 11 % of the clustering.
-[[gnu::always_inline]] inline bool RangeClustering::continues(const range_image::RangeImage& image, std::uint32_t h, std::uint32_t a,
-                                std::uint32_t b) const {
+[[gnu::always_inline]] inline bool RangeClustering::continues(const range_image::RangeImage& image, std::uint32_t h,
+                                                              std::uint32_t a, std::uint32_t b) const {
   const float ux = image.x(a) - image.x(h), uy = image.y(a) - image.y(h), uz = image.z(a) - image.z(h);
   const float vx = image.x(b) - image.x(a), vy = image.y(b) - image.y(a), vz = image.z(b) - image.z(a);
   const float uu = ux * ux + uy * uy + uz * uz, vv = vx * vx + vy * vy + vz * vz;
@@ -36,7 +36,8 @@ RangeClustering::RangeClustering(const ClusteringConfig& config, parallel::Helpe
 // beta is the angle at the farther point p between its ray and the segment to the nearer q:
 // tan(beta) = d_q sin(alpha) / (d_p - d_q cos(alpha)); multiplying both parts by d_p gives
 // |p x q| / (|p|^2 - p . q), free of trigonometry.
-[[gnu::always_inline]] inline bool RangeClustering::connected(const range_image::RangeImage& image, std::uint32_t a, std::uint32_t b) const {
+[[gnu::always_inline]] inline bool RangeClustering::connected(const range_image::RangeImage& image, std::uint32_t a,
+                                                              std::uint32_t b) const {
   std::uint32_t far = a, near = b;
   if (image.range(b) > image.range(a)) std::swap(far, near);
   const float px = image.x(far), py = image.y(far), pz = image.z(far);

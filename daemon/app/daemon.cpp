@@ -77,8 +77,9 @@ Daemon::Daemon(settings::DaemonConfig config)
       scans_(config_.pipeline.scan_queue, ring::FullPolicy::kDropNewest),
       // Room for the buffers warm_up() makes, and then one back per scan pushed (the decoder
       // takes one per scan).
-      spare_buffers_(std::bit_ceil(std::max<std::size_t>(config_.pipeline.scan_queue, pipeline_buffers(config_.method) + 1)),
-                     ring::FullPolicy::kDropNewest),
+      spare_buffers_(
+          std::bit_ceil(std::max<std::size_t>(config_.pipeline.scan_queue, pipeline_buffers(config_.method) + 1)),
+          ring::FullPolicy::kDropNewest),
       receiver_events_(config_.logging.event_ring, "receiver"),
       decoder_events_(config_.logging.event_ring, "decoder"),
       labels_events_(config_.logging.event_ring, "labeller"),
