@@ -104,14 +104,20 @@ void EuclideanClusters::run(std::span<const LabelledPoint> points, float toleran
   for (std::uint32_t v = 0; v < voxels; ++v) parent_[v] = v;
 
   const float tolerance_sq = tolerance_m * tolerance_m;
+  // A column's first key grows with the voxel's (the keys order (x, y, z) lexicographically, and
+  // a column is a fixed offset): one cursor per column walks forward where a binary search per
+  // voxel and column found the same place.
+  column_cursor_.assign(kColumns.size(), 0);
   for (std::uint32_t v = 0; v < voxels; ++v) {
     const LabelledPoint& p = points[keyed_[voxel_begin_[v]].second];
     const std::int64_t x = cell(p.x_m), y = cell(p.y_m), z = cell(p.z_m);
-    for (const Column& c : kColumns) {
-      const std::uint64_t last = pack(x + c.dx, y + c.dy, z + c.dz_max);
-      auto it = std::lower_bound(voxel_key_.begin(), voxel_key_.end(), pack(x + c.dx, y + c.dy, z + c.dz_min));
-      for (; it != voxel_key_.end() && *it <= last; ++it) {
-        const auto u = static_cast<std::uint32_t>(it - voxel_key_.begin());
+    for (std::size_t c = 0; c < kColumns.size(); ++c) {
+      const Column& column = kColumns[c];
+      const std::uint64_t first = pack(x + column.dx, y + column.dy, z + column.dz_min);
+      const std::uint64_t last = pack(x + column.dx, y + column.dy, z + column.dz_max);
+      std::uint32_t& cursor = column_cursor_[c];
+      while (cursor < voxels && voxel_key_[cursor] < first) ++cursor;
+      for (std::uint32_t u = cursor; u < voxels && voxel_key_[u] <= last; ++u) {
         if (find(u) != find(v) && touching(points, v, u, tolerance_sq)) unite(u, v);
       }
     }

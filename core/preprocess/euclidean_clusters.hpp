@@ -29,6 +29,7 @@ class EuclideanClusters {
   std::vector<std::uint64_t> voxel_key_;                       // per voxel, ascending
   std::vector<std::uint32_t> voxel_begin_;                     // per voxel + 1: range in keyed_
   std::vector<std::uint32_t> parent_;                          // union-find over voxels
+  std::vector<std::uint32_t> column_cursor_;                   // per neighbour column: where its keys begin
   std::vector<std::uint32_t> root_of_point_;
   std::vector<std::uint32_t> id_of_root_;
   std::vector<std::uint32_t> cluster_of_;
