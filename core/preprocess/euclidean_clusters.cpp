@@ -1,6 +1,8 @@
 #include "core/preprocess/euclidean_clusters.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -72,6 +74,49 @@ bool EuclideanClusters::touching(std::span<const LabelledPoint> points, std::uin
   return false;
 }
 
+// keyed_: (voxel key, point) for every point, sorted. The keys order the voxels' cells (x, y, z)
+// lexicographically, and so does one 64-bit word per point of the cells' offsets from their
+// minima, packed as tightly as their spans allow, with the point's index below them: when the
+// word has room, the sort is of those words (about twice as fast as of the pairs), and gives
+// the pairs' order.
+template <typename Cell>
+void EuclideanClusters::sort_by_voxel(std::span<const LabelledPoint> points, const Cell& cell) {
+  const auto n = static_cast<std::uint32_t>(points.size());
+  cells_.resize(n);
+  std::array<std::int64_t, 3> low{}, high{};
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::array<std::int64_t, 3> c{cell(points[i].x_m), cell(points[i].y_m), cell(points[i].z_m)};
+    cells_[i] = c;
+    for (std::size_t a = 0; a < 3; ++a) {
+      low[a] = i == 0 ? c[a] : std::min(low[a], c[a]);
+      high[a] = i == 0 ? c[a] : std::max(high[a], c[a]);
+    }
+  }
+  std::array<int, 3> bits{};
+  for (std::size_t a = 0; a < 3; ++a) bits[a] = std::bit_width(static_cast<std::uint64_t>(high[a] - low[a]));
+  const int index_bits = std::bit_width(std::uint64_t{n - 1});
+  keyed_.resize(n);
+  if (bits[0] + bits[1] + bits[2] + index_bits <= 64) {
+    words_.resize(n);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const auto& c = cells_[i];
+      std::uint64_t w = static_cast<std::uint64_t>(c[0] - low[0]);
+      w = (w << bits[1]) | static_cast<std::uint64_t>(c[1] - low[1]);
+      w = (w << bits[2]) | static_cast<std::uint64_t>(c[2] - low[2]);
+      words_[i] = index_bits == 0 ? w : (w << index_bits) | i;
+    }
+    std::sort(words_.begin(), words_.end());
+    const std::uint64_t index_mask = (std::uint64_t{1} << index_bits) - 1;
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const auto i = static_cast<std::uint32_t>(words_[k] & index_mask);
+      keyed_[k] = {pack(cells_[i][0], cells_[i][1], cells_[i][2]), i};
+    }
+    return;
+  }
+  for (std::uint32_t i = 0; i < n; ++i) keyed_[i] = {pack(cells_[i][0], cells_[i][1], cells_[i][2]), i};
+  std::sort(keyed_.begin(), keyed_.end());
+}
+
 // Points in one voxel of edge tolerance / sqrt(3) are within the tolerance of each other, so
 // a voxel is connected by construction; voxels are then joined when any of their point pairs
 // is within the tolerance: exact single linkage without a search per point.
@@ -85,11 +130,7 @@ void EuclideanClusters::run(std::span<const LabelledPoint> points, float toleran
   const float edge = tolerance_m / std::sqrt(3.0F) * (1.0F - 1e-5F);
   const float inverse_edge = 1.0F / edge;
   const auto cell = [inverse_edge](float v) { return static_cast<std::int64_t>(std::floor(v * inverse_edge)); };
-  keyed_.clear();
-  for (std::uint32_t i = 0; i < n; ++i) {
-    keyed_.emplace_back(pack(cell(points[i].x_m), cell(points[i].y_m), cell(points[i].z_m)), i);
-  }
-  std::sort(keyed_.begin(), keyed_.end());
+  sort_by_voxel(points, cell);
   voxel_key_.clear();
   voxel_begin_.clear();
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -109,8 +150,7 @@ void EuclideanClusters::run(std::span<const LabelledPoint> points, float toleran
   // voxel and column found the same place.
   column_cursor_.assign(kColumns.size(), 0);
   for (std::uint32_t v = 0; v < voxels; ++v) {
-    const LabelledPoint& p = points[keyed_[voxel_begin_[v]].second];
-    const std::int64_t x = cell(p.x_m), y = cell(p.y_m), z = cell(p.z_m);
+    const auto& [x, y, z] = cells_[keyed_[voxel_begin_[v]].second];
     for (std::size_t c = 0; c < kColumns.size(); ++c) {
       const Column& column = kColumns[c];
       const std::uint64_t first = pack(x + column.dx, y + column.dy, z + column.dz_min);

@@ -2,6 +2,7 @@
 // Euclidean clustering: points closer than a tolerance share a cluster (single linkage),
 // deterministic: cluster ids follow the smallest point index in each cluster.
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <utility>
@@ -24,8 +25,12 @@ class EuclideanClusters {
   std::uint32_t find(std::uint32_t voxel);
   void unite(std::uint32_t a, std::uint32_t b);
   bool touching(std::span<const LabelledPoint> points, std::uint32_t a, std::uint32_t b, float tolerance_sq) const;
+  template <typename Cell>
+  void sort_by_voxel(std::span<const LabelledPoint> points, const Cell& cell);
 
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed_;  // (voxel key, point), sorted
+  std::vector<std::array<std::int64_t, 3>> cells_;             // per point: its voxel's cell
+  std::vector<std::uint64_t> words_;                           // sort_by_voxel(): cell offsets and point
   std::vector<std::uint64_t> voxel_key_;                       // per voxel, ascending
   std::vector<std::uint32_t> voxel_begin_;                     // per voxel + 1: range in keyed_
   std::vector<std::uint32_t> parent_;                          // union-find over voxels

@@ -209,8 +209,12 @@ TEST(EuclideanClusters, MatchesBruteForceSingleLinkage) {
     std::vector<LabelledPoint> points;
     std::uniform_real_distribution<float> centre(-6.0F, 6.0F), spread(0.05F, 0.6F);
     const int blobs = 3 + trial % 5;
+    // From trial 10 the blobs gather around two places 700 km apart: the cells then span more
+    // than one sort word holds, and the clustering sorts (key, point) pairs instead.
+    const float far_m = trial < 10 ? 0.0F : 200000.0F;
     for (int b = 0; b < blobs; ++b) {
-      const float cx = centre(rng), cy = centre(rng), cz = centre(rng) * 0.2F, r = spread(rng);
+      const float side = b % 2 == 0 ? -far_m : far_m;
+      const float cx = side + centre(rng), cy = side + centre(rng), cz = side + centre(rng) * 0.2F, r = spread(rng);
       std::uniform_real_distribution<float> offset(-r, r);
       const int count = 20 + static_cast<int>(rng() % 80);
       for (int k = 0; k < count; ++k) {
