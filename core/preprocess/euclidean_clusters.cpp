@@ -77,10 +77,10 @@ bool EuclideanClusters::touching(std::span<const LabelledPoint> points, std::uin
 // keyed_: (voxel key, point) for every point, sorted. The keys order the voxels' cells (x, y, z)
 // lexicographically, and so does one 64-bit word per point of the cells' offsets from their
 // minima, packed as tightly as their spans allow, with the point's index below them: when the
-// word has room, the sort is of those words (about twice as fast as of the pairs), and gives
-// the pairs' order.
-template <typename Cell>
-void EuclideanClusters::sort_by_voxel(std::span<const LabelledPoint> points, const Cell& cell) {
+// word has room, the sort is of those words (filter 1's movable clustering: 10-15 % faster than
+// with the sort of the pairs), and gives the pairs' order.
+void EuclideanClusters::sort_by_voxel(std::span<const LabelledPoint> points, float inverse_edge) {
+  const auto cell = [inverse_edge](float v) { return static_cast<std::int64_t>(std::floor(v * inverse_edge)); };
   const auto n = static_cast<std::uint32_t>(points.size());
   cells_.resize(n);
   std::array<std::int64_t, 3> low{}, high{};
@@ -103,7 +103,7 @@ void EuclideanClusters::sort_by_voxel(std::span<const LabelledPoint> points, con
       std::uint64_t w = static_cast<std::uint64_t>(c[0] - low[0]);
       w = (w << bits[1]) | static_cast<std::uint64_t>(c[1] - low[1]);
       w = (w << bits[2]) | static_cast<std::uint64_t>(c[2] - low[2]);
-      words_[i] = index_bits == 0 ? w : (w << index_bits) | i;
+      words_[i] = (w << index_bits) | i;  // index_bits 0: one point, i 0
     }
     std::sort(words_.begin(), words_.end());
     const std::uint64_t index_mask = (std::uint64_t{1} << index_bits) - 1;
@@ -129,8 +129,7 @@ void EuclideanClusters::run(std::span<const LabelledPoint> points, float toleran
 
   const float edge = tolerance_m / std::sqrt(3.0F) * (1.0F - 1e-5F);
   const float inverse_edge = 1.0F / edge;
-  const auto cell = [inverse_edge](float v) { return static_cast<std::int64_t>(std::floor(v * inverse_edge)); };
-  sort_by_voxel(points, cell);
+  sort_by_voxel(points, inverse_edge);
   voxel_key_.clear();
   voxel_begin_.clear();
   for (std::uint32_t i = 0; i < n; ++i) {

@@ -25,8 +25,8 @@ class EuclideanClusters {
   std::uint32_t find(std::uint32_t voxel);
   void unite(std::uint32_t a, std::uint32_t b);
   bool touching(std::span<const LabelledPoint> points, std::uint32_t a, std::uint32_t b, float tolerance_sq) const;
-  template <typename Cell>
-  void sort_by_voxel(std::span<const LabelledPoint> points, const Cell& cell);
+  /// keyed_ for points in voxels of edge 1 / inverse_edge, and cells_.
+  void sort_by_voxel(std::span<const LabelledPoint> points, float inverse_edge);
 
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed_;  // (voxel key, point), sorted
   std::vector<std::array<std::int64_t, 3>> cells_;             // per point: its voxel's cell
