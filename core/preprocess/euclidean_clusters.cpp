@@ -83,13 +83,12 @@ void EuclideanClusters::sort_by_voxel(std::span<const LabelledPoint> points, flo
   const auto cell = [inverse_edge](float v) { return static_cast<std::int64_t>(std::floor(v * inverse_edge)); };
   const auto n = static_cast<std::uint32_t>(points.size());
   cells_.resize(n);
-  std::array<std::int64_t, 3> low{}, high{};
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const std::array<std::int64_t, 3> c{cell(points[i].x_m), cell(points[i].y_m), cell(points[i].z_m)};
-    cells_[i] = c;
+  for (std::uint32_t i = 0; i < n; ++i) cells_[i] = {cell(points[i].x_m), cell(points[i].y_m), cell(points[i].z_m)};
+  std::array<std::int64_t, 3> low = cells_[0], high = cells_[0];  // run() returns early without points
+  for (const auto& c : cells_) {
     for (std::size_t a = 0; a < 3; ++a) {
-      low[a] = i == 0 ? c[a] : std::min(low[a], c[a]);
-      high[a] = i == 0 ? c[a] : std::max(high[a], c[a]);
+      low[a] = std::min(low[a], c[a]);
+      high[a] = std::max(high[a], c[a]);
     }
   }
   std::array<int, 3> bits{};
