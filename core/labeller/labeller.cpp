@@ -231,7 +231,7 @@ void RuleBasedLabeller::group_by_ring(const Scan& scan) {
 void RuleBasedLabeller::label_grouped(const Scan& scan, std::vector<semantic::LabelWord>& out) {
   using namespace semantic;
   auto t = Clock::now();
-  image_.build(scan, config_.range_image, image_index_);
+  image_.build(scan, config_.range_image, image_index_, helper_.get());
   timings_.range_image_ms = ms_since(t);
   ground_.segment(image_, ground_result_);
   release_feet();

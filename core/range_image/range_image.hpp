@@ -10,6 +10,10 @@
 
 #include "core/scan/scan.hpp"
 
+namespace saloam::parallel {
+class HelperThread;
+}
+
 namespace saloam::range_image {
 
 struct RangeImageConfig {
@@ -24,8 +28,9 @@ class RangeImage {
 
   /// Builds the image of `scan`, reusing storage. Rows = largest ring + 1. With `place` (a
   /// permutation, such as the scan's points grouped by ring), scan.points[j] is the image's
-  /// point place[j]; without, it is point j.
-  void build(const Scan& scan, const RangeImageConfig& config = {}, std::span<const std::uint32_t> place = {});
+  /// point place[j]; without, it is point j. With a helper, in two halves (the same image).
+  void build(const Scan& scan, const RangeImageConfig& config = {}, std::span<const std::uint32_t> place = {},
+             parallel::HelperThread* helper = nullptr);
 
   int rows() const { return rows_; }
   int columns() const { return columns_; }
@@ -81,6 +86,12 @@ class RangeImage {
   }
 
  private:
+  // The steps of build(), each run for one half (of the points, or of the rows).
+  int fill_points(const Scan& scan, std::span<const std::uint32_t> place, std::size_t begin, std::size_t end,
+                  float min_range2);
+  std::uint32_t count_cells(std::size_t row_begin, std::size_t row_end);
+  void place_points(std::size_t row_begin, std::size_t row_end, std::uint32_t offset);
+
   int rows_ = 0;
   int columns_ = 0;
   std::vector<float> x_, y_, z_, range_, range_xy_, azimuth_, intensity_;

@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <map>
+#include <numeric>
 #include <set>
 
 #include "core/ground/ground_segmenter.hpp"
@@ -15,6 +17,7 @@
 #include "core/labeller/pole_detector.hpp"
 #include "core/labeller/range_clustering.hpp"
 #include "core/labeller/segment_features.hpp"
+#include "core/parallel/helper_thread.hpp"
 #include "core/range_image/fast_atan2.hpp"
 #include "core/range_image/range_image.hpp"
 #include "core/semantic/label_metrics.hpp"
@@ -81,6 +84,52 @@ TEST(RangeImage, IndexesByRingAndClockwiseAzimuth) {
   for (std::uint32_t i : image.order()) EXPECT_EQ(image.order()[image.position(i)], i);
   EXPECT_TRUE(image.row_points(1).empty());
   EXPECT_EQ(image.cell(2, 270).size(), 1U);
+}
+
+// With a helper the image is built in halves (of the points, then of the rows): it must be
+// the same image, with a permutation and without, on a scan with shared cells, points not
+// placed and an odd number of rows.
+TEST(RangeImage, HalvesOnAHelperGiveTheSameImage) {
+  test::SyntheticScene scene;
+  scene.boxes.push_back({{8.0F, 3.0F, -1.73F}, {12.0F, 5.0F, 1.0F}});
+  Scan scan = test::render(scene);
+  std::mt19937 random(7);
+  for (std::size_t k = 0; k < scan.points.size(); k += 37) {
+    LidarPoint p = scan.points[k];
+    p.x_m += 0.001F;  // a second return in the same cell, just beside the first
+    scan.points.push_back(p);
+  }
+  for (std::size_t k = 0; k < scan.points.size(); k += 101) scan.points[k].x_m = std::nanf("");
+  for (std::size_t k = 50; k < scan.points.size(); k += 211) scan.points[k] = point_at(0.1F, 0.1F, 0.0F, 3);
+  std::shuffle(scan.points.begin(), scan.points.end(), random);
+  for (LidarPoint& p : scan.points) p.ring = static_cast<std::uint8_t>(std::min<int>(p.ring, 62));  // 63 rows
+  std::vector<std::uint32_t> place(scan.points.size());
+  std::iota(place.begin(), place.end(), 0U);
+  std::shuffle(place.begin(), place.end(), random);
+
+  parallel::HelperThread helper("test-image2");
+  for (const bool permuted : {false, true}) {
+    const std::span<const std::uint32_t> p = permuted ? std::span<const std::uint32_t>(place) : std::span<const std::uint32_t>{};
+    RangeImage one, two;
+    one.build(scan, RangeImageConfig{}, p);
+    two.build(scan, RangeImageConfig{}, p, &helper);
+    ASSERT_EQ(one.rows(), 63);
+    ASSERT_EQ(two.rows(), one.rows());
+    ASSERT_LT(one.placed_count(), one.point_count());
+    ASSERT_TRUE(std::equal(one.order().begin(), one.order().end(), two.order().begin(), two.order().end()));
+    std::size_t shared = 0;
+    for (std::uint32_t i = 0; i < one.point_count(); ++i) {
+      ASSERT_EQ(one.row(i), two.row(i)) << i;
+      ASSERT_EQ(one.position(i), two.position(i)) << i;
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(one.azimuth(i)), std::bit_cast<std::uint32_t>(two.azimuth(i))) << i;
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(one.range(i)), std::bit_cast<std::uint32_t>(two.range(i))) << i;
+      if (!one.placed(i)) continue;
+      ASSERT_EQ(one.column(i), two.column(i)) << i;
+      shared += one.cell(one.row(i), one.column(i)).size() > 1;
+    }
+    EXPECT_GT(shared, 1000U);
+    for (int r = 0; r < one.rows(); ++r) ASSERT_EQ(one.row_begin(r), two.row_begin(r)) << r;
+  }
 }
 
 TEST(Ground, SlopedPlaneIsGroundAndBoxesAreNot) {
