@@ -8,6 +8,7 @@
 
 #include <exception>
 
+#include "core/parallel/helper_thread.hpp"
 #include "tools/label/label_modes.hpp"
 
 int main(int argc, char** argv) {
@@ -49,6 +50,10 @@ int main(int argc, char** argv) {
   app.add_flag("--confusion", confusion, "with ground truth: print which classes each true class was given");
   CLI11_PARSE(app, argc, argv);
 
+  // One thread reads and labels, so the labeller's helper has the other CPU to itself: let it
+  // wake there (as saloamd does in real time), not on this thread's CPU, where its halves
+  // would wait for this thread and run in series.
+  parallel::set_wake_helpers_elsewhere(true);
   labeller::LabellerConfig config;
   if (sensor_height_m > 0.0F) config.ground.sensor_height_m = sensor_height_m;
   try {
