@@ -109,7 +109,7 @@ class GroundSegmenter {
   std::vector<std::int32_t> bin_of_;           ///< per point, -1 outside the zones
   std::vector<std::uint32_t> bin_begin_;       ///< bin_count + 1 offsets into bin_points_
   std::vector<std::uint32_t> bin_points_;
-  std::vector<std::uint32_t> cursor_;           ///< counting sort cursors, per bin
+  std::array<std::vector<std::uint32_t>, 2> bin_cursor_;  ///< counting sort, per half: counts, then cursors, per bin
   FitScratch here_, helper_scratch_;
   std::vector<BinFit> ring_fits_;              ///< fits of the bins of the current ring
 };
