@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 namespace saloam::labeller {
 namespace {
@@ -82,26 +83,36 @@ static std::int64_t nearest_in_row(const range_image::RangeImage& image, int r, 
   return best;
 }
 
+// On two threads, one taking the even rows and one the odd (the ground is mostly in the lower
+// rows): each finds its feet, and only then are they released (a foot's test reads the ground
+// below the wall, which must not change under it).
 void RuleBasedLabeller::release_feet() {
   const FootConfig& c = config_.feet;
   if (!c.enabled) return;
-  feet_.clear();
-  for (std::uint32_t i : image_.order()) {
-    if (!ground_result_.ground[i]) continue;
-    const int r = image_.row(i);
-    if (r + c.rings >= image_.rows()) continue;
-    std::uint32_t below = i;
-    bool wall = true;
-    for (int up = 1; up <= c.rings && wall; ++up) {
-      const std::int64_t j = nearest_in_row(image_, r + up, image_.column(i), image_.azimuth(i));
-      wall = j >= 0 && !ground_result_.ground[static_cast<std::size_t>(j)] &&
-             std::fabs(image_.range_xy(static_cast<std::uint32_t>(j)) - image_.range_xy(below)) < c.max_offset_m &&
-             image_.z(static_cast<std::uint32_t>(j)) > image_.z(below);
-      if (wall) below = static_cast<std::uint32_t>(j);
+  const std::span<const std::uint32_t> order = image_.order();
+  const auto find = [&](int first_row, std::vector<std::uint32_t>& feet) {
+    feet.clear();
+    for (int r = first_row; r + c.rings < image_.rows(); r += 2) {
+      for (std::uint32_t k = image_.row_begin(r); k < image_.row_end(r); ++k) {
+        const std::uint32_t i = order[k];
+        if (!ground_result_.ground[i]) continue;
+        std::uint32_t below = i;
+        bool wall = true;
+        for (int up = 1; up <= c.rings && wall; ++up) {
+          const std::int64_t j = nearest_in_row(image_, r + up, image_.column(i), image_.azimuth(i));
+          wall = j >= 0 && !ground_result_.ground[static_cast<std::size_t>(j)] &&
+                 std::fabs(image_.range_xy(static_cast<std::uint32_t>(j)) - image_.range_xy(below)) < c.max_offset_m &&
+                 image_.z(static_cast<std::uint32_t>(j)) > image_.z(below);
+          if (wall) below = static_cast<std::uint32_t>(j);
+        }
+        if (wall) feet.push_back(i);
+      }
     }
-    if (wall) feet_.push_back(i);
+  };
+  parallel::fork_join(helper_.get(), [&] { find(0, feet_[0]); }, [&] { find(1, feet_[1]); });
+  for (const std::vector<std::uint32_t>& feet : feet_) {
+    for (std::uint32_t i : feet) ground_result_.ground[i] = 0;
   }
-  for (std::uint32_t i : feet_) ground_result_.ground[i] = 0;
 }
 
 // Roughness of objects and of the ground in one pass, each from its own returns; objects get a
@@ -217,15 +228,15 @@ void RuleBasedLabeller::label(const Scan& scan, std::vector<semantic::LabelWord>
   timings_.group_ms = group_ms + ms_since(t);
 }
 
+// A stable counting sort by ring, on this thread: in halves on the helper it took longer (the
+// helper, asleep since the last scan, takes longer to wake than a half takes).
 void RuleBasedLabeller::group_by_ring(const Scan& scan) {
-  const std::size_t n = scan.points.size();
-  std::size_t rings = 0;
-  for (const LidarPoint& p : scan.points) rings = std::max<std::size_t>(rings, p.ring + 1U);
-  ring_slot_.assign(rings + 1, 0);
-  for (const LidarPoint& p : scan.points) ++ring_slot_[p.ring + 1U];
-  for (std::size_t r = 0; r < rings; ++r) ring_slot_[r + 1] += ring_slot_[r];
-  image_index_.resize(n);
-  for (std::size_t j = 0; j < n; ++j) image_index_[j] = ring_slot_[scan.points[j].ring]++;
+  ring_slot_.fill(0);
+  for (const LidarPoint& p : scan.points) ++ring_slot_[p.ring];
+  std::uint32_t slot = 0;
+  for (std::uint32_t& s : ring_slot_) slot += std::exchange(s, slot);
+  image_index_.resize(scan.points.size());
+  for (std::size_t j = 0; j < scan.points.size(); ++j) image_index_[j] = ring_slot_[scan.points[j].ring]++;
 }
 
 void RuleBasedLabeller::label_grouped(const Scan& scan, std::vector<semantic::LabelWord>& out) {

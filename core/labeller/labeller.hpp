@@ -3,6 +3,7 @@
 // a neural network. Range image -> ground (concentric-zone planes) -> outliers -> segments of
 // the rest (range-image clustering) -> each segment named by its shape and texture.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -129,7 +130,7 @@ class RuleBasedLabeller {
   LabellerConfig config_;
   std::unique_ptr<parallel::HelperThread> helper_;  // threads >= 2
   std::vector<std::uint32_t> image_index_;     // the scan's points grouped by ring: image index of scan point j
-  std::vector<std::uint32_t> ring_slot_;       // counting sort cursors, per ring
+  std::array<std::uint32_t, 256> ring_slot_{};  // counting sort by ring (one byte): counts, then cursors
   std::vector<semantic::LabelWord> grouped_labels_;
   ground::GroundSegmenter ground_;
   RangeClustering clustering_;
@@ -139,7 +140,7 @@ class RuleBasedLabeller {
   Clusters clusters_;
   std::vector<SegmentFeatures> features_;
   std::vector<std::uint8_t> outlier_;
-  std::vector<std::uint32_t> feet_;
+  std::array<std::vector<std::uint32_t>, 2> feet_;  // found on the even rows, on the odd
   std::vector<std::uint8_t> mask_;
   std::vector<std::uint8_t> group_;
   std::vector<float> roughness_;
