@@ -6,6 +6,7 @@
 #include <sched.h>
 
 #include <atomic>
+#include <cstdint>
 #include <stdexcept>
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -36,6 +37,7 @@ bool poll(std::chrono::microseconds spin, Until until) {
 }
 
 std::atomic<bool> wake_elsewhere{false};
+std::atomic<std::int64_t> spin_us{HelperThread::kSpin.count()};
 
 // The CPUs this process may run on, read once (a unit's CPUAffinity= or taskset sets them).
 const cpu_set_t& process_cpus() {
@@ -52,6 +54,8 @@ const cpu_set_t& process_cpus() {
 
 void set_wake_helpers_elsewhere(bool enabled) { wake_elsewhere.store(enabled, std::memory_order_relaxed); }
 bool wake_helpers_elsewhere() { return wake_elsewhere.load(std::memory_order_relaxed); }
+void set_helper_spin(std::chrono::microseconds spin) { spin_us.store(spin.count(), std::memory_order_relaxed); }
+std::chrono::microseconds helper_spin() { return std::chrono::microseconds{spin_us.load(std::memory_order_relaxed)}; }
 
 void HelperThread::release_cpus(pthread_t helper) {
   steered_ = false;
@@ -63,8 +67,10 @@ HelperThread::HelperThread(std::string name, bool background)
     : name_(std::move(name)),
       background_(background),
       // Polling on one CPU would only keep the other side from running.
-      spin_(background || CPU_COUNT(&process_cpus()) < 2 ? std::chrono::microseconds{0} : kSpin),
+      polls_(!background && CPU_COUNT(&process_cpus()) >= 2),
       thread_([this] { loop(); }) {}
+
+std::chrono::microseconds HelperThread::spin() const { return polls_ ? helper_spin() : std::chrono::microseconds{0}; }
 
 HelperThread::~HelperThread() {
   {
@@ -106,7 +112,7 @@ void HelperThread::start(void* task, void (*call)(void*)) {
 }
 
 void HelperThread::wait() {
-  poll(spin_, [this] { return !busy_.load(std::memory_order_acquire); });
+  poll(spin(), [this] { return !busy_.load(std::memory_order_acquire); });
   std::unique_lock lock(mutex_);
   // The other CPUs are all busy (a pipeline running flat out) and the helper has not started:
   // let it have this CPU, which the caller now leaves.
@@ -122,7 +128,7 @@ void HelperThread::loop() {
   for (;;) {
     if (task_ == nullptr && !stop_) {
       lock.unlock();
-      poll(spin_, [this] { return busy_.load(std::memory_order_acquire); });
+      poll(spin(), [this] { return busy_.load(std::memory_order_acquire); });
       lock.lock();
     }
     sleeping_ = true;

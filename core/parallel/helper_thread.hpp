@@ -48,18 +48,26 @@ class HelperThread {
 
   /// How long each side polls before it sleeps, the helper for the next task, the caller for
   /// the helper's end: long enough for the gaps within a burst, short enough not to take much
-  /// of a core the other stages need when the pipeline runs flat out.
+  /// of a core the other stages need when the pipeline runs flat out. The default; see
+  /// set_helper_spin().
   static constexpr std::chrono::microseconds kSpin{20};
+  /// The polling for a process whose other CPU is mostly idle when a stage forks (saloamd in
+  /// real time): there a helper that fell asleep in the gaps between a stage's forks (the
+  /// labeller's serial steps take 0.1-0.6 ms) cost a wake-up each, and the cycles it would
+  /// have polled for are idle anyway. In saloamd at 1x the labels thread took about 0.5-1 ms
+  /// a scan less (BENCHMARK.md, ## Daemon).
+  static constexpr std::chrono::microseconds kRealTimeSpin{200};
 
  private:
   void start(void* task, void (*call)(void*));
+  std::chrono::microseconds spin() const;  ///< how long to poll now
   void loop();
   /// Lets the helper run on every CPU of the process again (mutex_ held).
   void release_cpus(pthread_t helper);
 
   std::string name_;
   bool background_;
-  std::chrono::microseconds spin_;
+  bool polls_;  // not a background helper, and there is another CPU to poll on
   std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable done_;
@@ -82,6 +90,12 @@ class HelperThread {
 /// the caller's sits idle). Set once, before the stages run.
 void set_wake_helpers_elsewhere(bool enabled);
 bool wake_helpers_elsewhere();
+
+/// Process-wide: how long the helpers that poll do so before they sleep (HelperThread::kSpin
+/// unless set; kRealTimeSpin for a process whose other CPU is mostly idle). Takes effect at
+/// each helper's next poll.
+void set_helper_spin(std::chrono::microseconds spin);
+std::chrono::microseconds helper_spin();
 
 /// Runs `on_helper` on `helper` and `here` on the calling thread, and returns when both are
 /// done (rethrowing the first failure, the caller's own first). Without a helper (nullptr) it

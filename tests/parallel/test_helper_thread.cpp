@@ -90,6 +90,22 @@ TEST(HelperThread, AFastSeriesOfForkJoinsEachRunsBothHalves) {
   EXPECT_EQ(counts, (std::vector<int>{20000, 20000}));
 }
 
+TEST(HelperThread, WithTheRealTimePollingEveryTaskRunsOnce) {
+  // Gaps shorter than the polling (the helper never sleeps) and longer (it does), set while a
+  // helper exists: each task still runs once, and the setting reads back.
+  EXPECT_EQ(helper_spin(), HelperThread::kSpin);
+  HelperThread helper("test-poll");
+  set_helper_spin(HelperThread::kRealTimeSpin);
+  EXPECT_EQ(helper_spin(), HelperThread::kRealTimeSpin);
+  std::vector<int> counts(2, 0);
+  for (int round = 0; round < 100; ++round) {
+    std::this_thread::sleep_for(round % 2 == 0 ? HelperThread::kRealTimeSpin / 4 : HelperThread::kRealTimeSpin * 2);
+    fork_join(&helper, [&] { ++counts[0]; }, [&] { ++counts[1]; });
+  }
+  set_helper_spin(HelperThread::kSpin);
+  EXPECT_EQ(counts, (std::vector<int>{100, 100}));
+}
+
 TEST(HelperThread, WokenOffTheCallersCpuItStillRunsEveryTaskOnce) {
   set_wake_helpers_elsewhere(true);
   std::vector<int> counts(2, 0);
@@ -97,7 +113,7 @@ TEST(HelperThread, WokenOffTheCallersCpuItStillRunsEveryTaskOnce) {
   {
     HelperThread helper("test-steer");
     for (int round = 0; round < 200; ++round) {
-      std::this_thread::sleep_for(HelperThread::kSpin * 3);  // the helper falls asleep: the steered wake-up
+      std::this_thread::sleep_for(helper_spin() * 3);  // the helper falls asleep: the steered wake-up
       int here_cpu = -1, helper_cpu = -1;
       fork_join(
           &helper,

@@ -51,9 +51,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   // One thread reads and labels, so the labeller's helper has the other CPU to itself: let it
-  // wake there (as saloamd does in real time), not on this thread's CPU, where its halves
-  // would wait for this thread and run in series.
+  // wake there, not on this thread's CPU, where its halves would wait for this thread and run
+  // in series; and let it poll through the gaps between forks. As saloamd does in real time.
   parallel::set_wake_helpers_elsewhere(true);
+  parallel::set_helper_spin(parallel::HelperThread::kRealTimeSpin);
   labeller::LabellerConfig config;
   if (sensor_height_m > 0.0F) config.ground.sensor_height_m = sensor_height_m;
   try {
