@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <functional>
+#include <utility>
 
 namespace saloam::features {
 namespace {
@@ -47,15 +48,32 @@ void FeatureExtractor::extract_all_but_planes(std::span<const preprocess::Labell
   if (n == 0) return;
 
   // Group by ring, keeping each ring's order (a stable counting sort): a decoder interleaves
-  // the lasers, KITTI stores them top line first.
+  // the lasers, KITTI stores them top line first. In two halves of the points: each counts
+  // its points per ring, then scatters them; a ring holds the lower half's, then the upper's.
+  const std::size_t mid = n / 2;
+  const auto count = [&](std::size_t begin, std::size_t end, RingSlots& counts) {
+    counts.fill(0);
+    for (std::size_t i = begin; i < end; ++i) ++counts[points[i].ring];
+  };
+  parallel::fork_join(
+      helper_, [&] { count(0, mid, ring_slot_[0]); }, [&] { count(mid, n, ring_slot_[1]); });
   std::size_t rings = 0;
-  for (const auto& p : points) rings = std::max<std::size_t>(rings, p.ring + 1U);
-  ring_begin_.assign(rings + 1, 0);
-  for (const auto& p : points) ++ring_begin_[p.ring + 1U];
-  for (std::size_t r = 0; r < rings; ++r) ring_begin_[r + 1] += ring_begin_[r];
+  for (std::size_t r = 0; r < kMaxRings; ++r) {
+    if (ring_slot_[0][r] + ring_slot_[1][r] > 0) rings = r + 1;
+  }
+  ring_begin_.resize(rings + 1);
+  std::uint32_t slot = 0;
+  for (std::size_t r = 0; r < rings; ++r) {
+    ring_begin_[r] = slot;
+    for (RingSlots& cursor : ring_slot_) slot += std::exchange(cursor[r], slot);
+  }
+  ring_begin_[rings] = slot;
   ordered_.resize(n);
-  next_slot_.assign(ring_begin_.begin(), ring_begin_.end() - 1);
-  for (const auto& p : points) ordered_[next_slot_[p.ring]++] = p;
+  const auto scatter = [&](std::size_t begin, std::size_t end, RingSlots& cursor) {
+    for (std::size_t i = begin; i < end; ++i) ordered_[cursor[points[i].ring]++] = points[i];
+  };
+  parallel::fork_join(
+      helper_, [&] { scatter(0, mid, ring_slot_[0]); }, [&] { scatter(mid, n, ring_slot_[1]); });
 
   curvature_.assign(n, 0.0F);
   candidate_.assign(n, 0);

@@ -2,6 +2,7 @@
 // Feature extraction (METHOD.md section 2): candidates by label (semantic mode) or by
 // curvature alone (geometric mode), then A-LOAM's sector culling and voxel down-sampling.
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -85,7 +86,9 @@ class FeatureExtractor {
   std::vector<std::uint8_t> candidate_;
   std::vector<std::uint8_t> picked_;
   std::vector<std::int8_t> kind_;  // A-LOAM cloudLabel: 2 sharp, 1 less sharp, -1 flat, 0 other
-  std::vector<std::uint32_t> next_slot_;     // per ring, while grouping
+  static constexpr std::size_t kMaxRings = 256;  // a ring is one byte
+  using RingSlots = std::array<std::uint32_t, kMaxRings>;
+  std::array<RingSlots, 2> ring_slot_{};      // grouping by ring, per half: counts, then cursors
   std::size_t split_ = 0;                    // rings [0, split_) here, the rest on the helper
   RingScratch here_, helper_scratch_;
   FeatureSet helper_part_;  // the helper's rings, appended to the caller's
