@@ -31,6 +31,7 @@ class EuclideanClusters {
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed_;  // (voxel key, point), sorted
   std::vector<std::array<std::int64_t, 3>> cells_;             // per point: its voxel's cell
   std::vector<std::uint64_t> words_;                           // sort_by_voxel(): cell offsets and point
+  std::vector<std::uint64_t> sorted_words_;                    // sort_by_voxel(): the radix sort's other buffer
   std::vector<std::uint64_t> voxel_key_;                       // per voxel, ascending
   std::vector<std::uint32_t> voxel_begin_;                     // per voxel + 1: range in keyed_
   std::vector<std::uint32_t> parent_;                          // union-find over voxels
