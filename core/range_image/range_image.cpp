@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/range_image/fast_atan2.hpp"
 #include "core/parallel/helper_thread.hpp"
+#include "core/range_image/fast_atan2.hpp"
 
 namespace saloam::range_image {
 namespace {

@@ -284,9 +284,9 @@ TEST(Pipeline, RealTimeModeFlagsMappingLag) {
   ASSERT_EQ(r.results.size(), 20U);
   std::size_t lagging = 0;
   for (const auto& result : r.results) lagging += (result.pose.status & kPoseMappingLagging) != 0;
-  if (s.mapping_dropped > 0) {
-    EXPECT_GT(lagging, 0U);
-  }
+  // A hand-over that drops a scan (one at most: the queue holds one) flags the next pose, so a
+  // drop at the last hand-over flags none: every other drop is on a pose.
+  EXPECT_GE(lagging + 1, s.mapping_dropped);
   std::printf("paced real time: mapped %llu, mapping dropped %llu, lagging poses %zu\n",
               static_cast<unsigned long long>(s.mapped), static_cast<unsigned long long>(s.mapping_dropped), lagging);
 }
