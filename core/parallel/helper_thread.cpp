@@ -6,7 +6,6 @@
 #include <sched.h>
 
 #include <atomic>
-#include <cstdint>
 #include <stdexcept>
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -36,8 +35,7 @@ bool poll(std::chrono::microseconds spin, Until until) {
   }
 }
 
-std::atomic<bool> wake_elsewhere{false};
-std::atomic<std::int64_t> spin_us{HelperThread::kSpin.count()};
+std::atomic<bool> cpus_idle{false};
 
 // The CPUs this process may run on, read once (a unit's CPUAffinity= or taskset sets them).
 const cpu_set_t& process_cpus() {
@@ -52,10 +50,9 @@ const cpu_set_t& process_cpus() {
 
 }  // namespace
 
-void set_wake_helpers_elsewhere(bool enabled) { wake_elsewhere.store(enabled, std::memory_order_relaxed); }
-bool wake_helpers_elsewhere() { return wake_elsewhere.load(std::memory_order_relaxed); }
-void set_helper_spin(std::chrono::microseconds spin) { spin_us.store(spin.count(), std::memory_order_relaxed); }
-std::chrono::microseconds helper_spin() { return std::chrono::microseconds{spin_us.load(std::memory_order_relaxed)}; }
+void set_other_cpus_idle(bool idle) { cpus_idle.store(idle, std::memory_order_relaxed); }
+bool other_cpus_idle() { return cpus_idle.load(std::memory_order_relaxed); }
+std::chrono::microseconds helper_spin() { return other_cpus_idle() ? HelperThread::kRealTimeSpin : HelperThread::kSpin; }
 
 void HelperThread::release_cpus(pthread_t helper) {
   steered_ = false;
@@ -93,8 +90,8 @@ void HelperThread::start(void* task, void (*call)(void*)) {
     // caller to block in wait(), and the fork-join runs in series (measured in saloamd at 1x:
     // the labeller's split stages took 60 % longer than in saloam-label). So the sleeping helper
     // may wake only on the other CPUs; once it runs, it lifts that limit itself. Only when
-    // switched on (set_wake_helpers_elsewhere): flat out, it costs more than it gains.
-    if (sleeping_ && !steered_ && wake_helpers_elsewhere()) {
+    // switched on (set_other_cpus_idle): flat out, it costs more than it gains.
+    if (sleeping_ && !steered_ && other_cpus_idle()) {
       cpu_set_t others = process_cpus();
       const int here = sched_getcpu();
       if (here >= 0 && CPU_ISSET(here, &others)) CPU_CLR(here, &others);

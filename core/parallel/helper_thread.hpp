@@ -49,7 +49,7 @@ class HelperThread {
   /// How long each side polls before it sleeps, the helper for the next task, the caller for
   /// the helper's end: long enough for the gaps within a burst, short enough not to take much
   /// of a core the other stages need when the pipeline runs flat out. The default; see
-  /// set_helper_spin().
+  /// set_other_cpus_idle().
   static constexpr std::chrono::microseconds kSpin{20};
   /// The polling for a process whose other CPU is mostly idle when a stage forks (saloamd in
   /// real time): there a helper that fell asleep in the gaps between a stage's forks (the
@@ -83,18 +83,16 @@ class HelperThread {
   std::thread thread_;     // last: started once the members above exist
 };
 
-/// Process-wide, off by default: a sleeping helper handed a task is woken off the caller's CPU
-/// (see HelperThread::start). It shortens a stage when the other CPU is mostly idle (saloamd in
-/// real time: the labeller's split stages ran 60 % longer without it), and costs throughput
-/// when every CPU is busy (an offline run flat out: the helper then waits for a busy CPU while
-/// the caller's sits idle). Set once, before the stages run.
-void set_wake_helpers_elsewhere(bool enabled);
-bool wake_helpers_elsewhere();
-
-/// Process-wide: how long the helpers that poll do so before they sleep (HelperThread::kSpin
-/// unless set; kRealTimeSpin for a process whose other CPU is mostly idle). Takes effect at
-/// each helper's next poll.
-void set_helper_spin(std::chrono::microseconds spin);
+/// Process-wide, off by default: the other CPUs are mostly idle when a stage forks (saloamd in
+/// real time, saloam-label). Then a sleeping helper handed a task is woken off the caller's CPU
+/// (see HelperThread::start; the labeller's split stages ran 60 % longer without it in saloamd),
+/// and both sides poll kRealTimeSpin instead of kSpin before they sleep. Both cost throughput
+/// when every CPU is busy (an offline run flat out: a steered helper then waits for a busy CPU
+/// while the caller's sits idle, and polling takes cycles a stage needs). Set once, before the
+/// stages run (the polling follows at each helper's next poll).
+void set_other_cpus_idle(bool idle);
+bool other_cpus_idle();
+/// How long the helpers that poll do so before they sleep, as other_cpus_idle() says.
 std::chrono::microseconds helper_spin();
 
 /// Runs `on_helper` on `helper` and `here` on the calling thread, and returns when both are

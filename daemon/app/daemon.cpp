@@ -126,8 +126,7 @@ Daemon::Daemon(settings::DaemonConfig config)
   // In real time the other CPU is mostly idle when a stage splits its work: wake its helper
   // there, and let it poll through the gaps between a stage's forks. Lossless (a replay at
   // --rate max) every CPU is busy: the kernel's choice is better, and polling takes cycles.
-  parallel::set_wake_helpers_elsewhere(!mode_.lossless);
-  parallel::set_helper_spin(mode_.lossless ? parallel::HelperThread::kSpin : parallel::HelperThread::kRealTimeSpin);
+  parallel::set_other_cpus_idle(!mode_.lossless);
   pipeline_ = std::make_unique<pipeline::Pipeline>(pipeline_config(c, mode_));  // names its threads
   warm_up();
 

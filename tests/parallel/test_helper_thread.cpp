@@ -95,19 +95,19 @@ TEST(HelperThread, WithTheRealTimePollingEveryTaskRunsOnce) {
   // helper exists: each task still runs once, and the setting reads back.
   EXPECT_EQ(helper_spin(), HelperThread::kSpin);
   HelperThread helper("test-poll");
-  set_helper_spin(HelperThread::kRealTimeSpin);
+  set_other_cpus_idle(true);
   EXPECT_EQ(helper_spin(), HelperThread::kRealTimeSpin);
   std::vector<int> counts(2, 0);
   for (int round = 0; round < 100; ++round) {
     std::this_thread::sleep_for(round % 2 == 0 ? HelperThread::kRealTimeSpin / 4 : HelperThread::kRealTimeSpin * 2);
     fork_join(&helper, [&] { ++counts[0]; }, [&] { ++counts[1]; });
   }
-  set_helper_spin(HelperThread::kSpin);
+  set_other_cpus_idle(false);
   EXPECT_EQ(counts, (std::vector<int>{100, 100}));
 }
 
 TEST(HelperThread, WokenOffTheCallersCpuItStillRunsEveryTaskOnce) {
-  set_wake_helpers_elsewhere(true);
+  set_other_cpus_idle(true);
   std::vector<int> counts(2, 0);
   int elsewhere = 0;
   {
@@ -128,7 +128,7 @@ TEST(HelperThread, WokenOffTheCallersCpuItStillRunsEveryTaskOnce) {
       elsewhere += here_cpu != helper_cpu;
     }
   }
-  set_wake_helpers_elsewhere(false);
+  set_other_cpus_idle(false);
   EXPECT_EQ(counts, (std::vector<int>{200, 200}));
   cpu_set_t cpus;
   CPU_ZERO(&cpus);

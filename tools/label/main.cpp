@@ -53,8 +53,7 @@ int main(int argc, char** argv) {
   // One thread reads and labels, so the labeller's helper has the other CPU to itself: let it
   // wake there, not on this thread's CPU, where its halves would wait for this thread and run
   // in series; and let it poll through the gaps between forks. As saloamd does in real time.
-  parallel::set_wake_helpers_elsewhere(true);
-  parallel::set_helper_spin(parallel::HelperThread::kRealTimeSpin);
+  parallel::set_other_cpus_idle(true);
   labeller::LabellerConfig config;
   if (sensor_height_m > 0.0F) config.ground.sensor_height_m = sensor_height_m;
   try {
