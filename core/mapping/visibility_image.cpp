@@ -6,23 +6,11 @@
 #include <utility>
 
 #include "core/odometry/se3.hpp"
+#include "core/range_image/fast_atan2.hpp"
 
 namespace saloam::mapping {
 
-float fast_atan2(float y, float x) {
-  const float ax = std::fabs(x);
-  const float ay = std::fabs(y);
-  const float big = std::max(ax, ay);
-  if (big == 0.0F) return 0.0F;
-  const float a = std::min(ax, ay) / big;  // in [0, 1]
-  const float s = a * a;
-  // Minimax polynomial of atan on [0, 1] (Hastings), |error| < 1e-5 rad.
-  float r = a * (0.99997726F +
-                 s * (-0.33262347F + s * (0.19354346F + s * (-0.11643287F + s * (0.05265332F + s * -0.01172120F)))));
-  if (ay > ax) r = std::numbers::pi_v<float> / 2.0F - r;
-  if (x < 0.0F) r = std::numbers::pi_v<float> - r;
-  return y < 0.0F ? -r : r;
-}
+using range_image::fast_atan2;
 
 void VisibilityImage::clear() {
   returns_ = 0;

@@ -90,8 +90,4 @@ class VisibilityImage {
   std::vector<std::uint32_t> ring_samples_;
 };
 
-/// atan2 to within 1e-5 rad, with a fixed sequence of float operations (no libm: the same bits
-/// on every build), for binning.
-float fast_atan2(float y, float x);
-
 }  // namespace saloam::mapping

@@ -1,6 +1,8 @@
 #pragma once
-// atan2 to about 1e-5 rad for per-point azimuths: a fraction of the 3e-3 rad column width
-// of a range image, at a fraction of std::atan2's cost.
+// atan2 to about 1e-5 rad for per-point azimuths and elevations: a fraction of the 3e-3 rad
+// column width of a range image (the labeller's, and filter 2's visibility image in mapping),
+// at a fraction of std::atan2's cost. A fixed sequence of float operations, no libm: the same
+// bits on every build.
 
 #include <algorithm>
 #include <cmath>

@@ -39,15 +39,18 @@ LidarPoint point_at(float x, float y, float z, std::uint8_t ring) {
   return p;
 }
 
-TEST(FastAtan2, MatchesStdAtan2) {
-  float worst = 0.0F;
-  for (int k = 0; k < 20000; ++k) {
-    const float a = 2.0F * std::numbers::pi_v<float> * static_cast<float>(k) / 20000.0F;
-    const float r = 0.1F + static_cast<float>(k % 97);
-    const float x = r * std::cos(a), y = r * std::sin(a);
-    worst = std::max(worst, std::fabs(range_image::fast_atan2(y, x) - std::atan2(y, x)));
+// The range image's azimuths and filter 2's visibility image both bin by it.
+TEST(FastAtan2, IsWithin1e5RadEverywhere) {
+  double worst = 0.0;
+  for (int i = 0; i < 3600; ++i) {
+    const double a = -std::numbers::pi + 2.0 * std::numbers::pi * (i + 0.37) / 3600.0;
+    for (const double r : {0.01, 1.0, 100.0}) {
+      const auto y = static_cast<float>(r * std::sin(a));
+      const auto x = static_cast<float>(r * std::cos(a));
+      worst = std::max(worst, std::fabs(range_image::fast_atan2(y, x) - std::atan2(static_cast<double>(y), static_cast<double>(x))));
+    }
   }
-  EXPECT_LT(worst, 2e-5F);
+  EXPECT_LT(worst, 1e-5);
   EXPECT_EQ(range_image::fast_atan2(0.0F, 0.0F), 0.0F);
 }
 

@@ -14,20 +14,6 @@
 namespace saloam::mapping {
 namespace {
 
-TEST(FastAtan2, IsWithin1e5RadEverywhere) {
-  double worst = 0.0;
-  for (int i = 0; i < 3600; ++i) {
-    const double a = -std::numbers::pi + 2.0 * std::numbers::pi * (i + 0.37) / 3600.0;
-    for (const double r : {0.01, 1.0, 100.0}) {
-      const auto y = static_cast<float>(r * std::sin(a));
-      const auto x = static_cast<float>(r * std::cos(a));
-      worst = std::max(worst, std::fabs(fast_atan2(y, x) - std::atan2(static_cast<double>(y), static_cast<double>(x))));
-    }
-  }
-  EXPECT_LT(worst, 1e-5);
-  EXPECT_EQ(fast_atan2(0.0F, 0.0F), 0.0F);
-}
-
 TEST(VisibilityImage, TellsSeenThroughFromSeenAgainAndOccluded) {
   std::vector<std::uint32_t> labels;
   const Scan scan = test::wall_scan(20.0, semantic::kBuilding, labels);
