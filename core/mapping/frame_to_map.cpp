@@ -273,15 +273,8 @@ void FrameToMap::solve(Eigen::Isometry3d& T_world_lidar, bool semantic, MappingO
   plane_matches_.assign(planes_.size(), Correspondence{});
   for (std::uint32_t round = 0; round < config_.rounds; ++round) {
     auto stage = Clock::now();
-    ceres::Problem::Options problem_options;
-    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    // Every residual comes from associate() with finite, checked inputs: Ceres' per-block
-    // bookkeeping checks cost more than the residuals themselves.
-    problem_options.disable_all_safety_checks = true;
-    problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // the pool's
     residuals_.clear();  // the last round's problem is gone
-    ceres::Problem problem(problem_options);
+    ceres::Problem problem(residuals::pooled_problem_options());
     pose_.add_to(problem);
     odometry::CorrespondenceCounts counts;
     const std::uint32_t found = associate(pose(), semantic, problem, counts);

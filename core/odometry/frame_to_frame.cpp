@@ -184,15 +184,8 @@ void FrameToFrame::associate_and_solve(const features::FeatureSet& query, bool p
   for (std::uint32_t round = 0; round < max_rounds; ++round) {
     out.solve_rounds = round + 1;
     const auto association_start = Clock::now();
-    ceres::Problem::Options problem_options;
-    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    // As in mapping: every residual has finite, checked inputs, and Ceres' per-block checks
-    // would cost more than the residuals themselves.
-    problem_options.disable_all_safety_checks = true;
-    problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // the pool's
     residuals_.clear();  // the last round's problem is gone
-    ceres::Problem problem(problem_options);
+    ceres::Problem problem(residuals::pooled_problem_options());
     motion_.add_to(problem);
 
     // The searches only read the reference and the estimate: in two halves, on two threads.
