@@ -1,6 +1,10 @@
 #include "core/features/voxel_filter.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
+
+#include "core/preprocess/radix_sort.hpp"
 
 namespace saloam::features {
 namespace {
@@ -21,6 +25,54 @@ std::uint64_t voxel_key(const preprocess::LabelledPoint& p, std::uint64_t group,
 
 }  // namespace
 
+// The runs are numbered in order of their first point, so (key, number) pairs sort as wanted.
+// Each of the key's fields (group, x, y, z, most significant first) spans far fewer values in a
+// scan than its 20 bits hold: one word per run of the fields' offsets from their minima, packed
+// as tightly as their spans allow, with the number below them, sorts the same, and a radix sort
+// of the words with their packing takes half of std::sort's time on the pairs (perf of
+// saloam-run, default drive: 0.61 against 1.27 % of the run's CPU). Spans too wide for a word
+// (1 mm voxels a kilometre across) sort the pairs.
+void VoxelFilter::sort_runs() {
+  const std::size_t n = runs_.size();
+  sorted_.resize(n);
+  if (n == 0) return;
+  constexpr std::array<int, 4> kShift{60, 40, 20, 0};
+  constexpr std::array<std::uint64_t, 4> kFieldMask{0xF, 0xFFFFF, 0xFFFFF, 0xFFFFF};
+  const auto field = [&](std::uint64_t key, std::size_t f) { return (key >> kShift[f]) & kFieldMask[f]; };
+  std::array<std::uint64_t, 4> low{}, high{};
+  for (std::size_t f = 0; f < 4; ++f) low[f] = high[f] = field(runs_[0].key, f);
+  for (const Run& run : runs_) {
+    for (std::size_t f = 0; f < 4; ++f) {
+      const std::uint64_t v = field(run.key, f);
+      low[f] = std::min(low[f], v);
+      high[f] = std::max(high[f], v);
+    }
+  }
+  const int index_bits = std::bit_width(std::uint64_t{n - 1});
+  std::array<int, 4> bits{};
+  int total_bits = index_bits;
+  for (std::size_t f = 0; f < 4; ++f) {
+    bits[f] = std::bit_width(high[f] - low[f]);
+    total_bits += bits[f];
+  }
+  if (total_bits <= 64) {
+    words_.resize(n);
+    for (std::size_t r = 0; r < n; ++r) {
+      std::uint64_t w = 0;
+      for (std::size_t f = 0; f < 4; ++f) w = (w << bits[f]) | (field(runs_[r].key, f) - low[f]);
+      words_[r] = (w << index_bits) | r;  // index_bits 0: one run, r 0
+    }
+    preprocess::radix_sort(words_, scratch_, total_bits);
+    const std::uint64_t index_mask = (std::uint64_t{1} << index_bits) - 1;
+    for (std::size_t k = 0; k < n; ++k) sorted_[k] = static_cast<std::uint32_t>(words_[k] & index_mask);
+    return;
+  }
+  pairs_.resize(n);
+  for (std::size_t r = 0; r < n; ++r) pairs_[r] = {runs_[r].key, static_cast<std::uint32_t>(r)};
+  std::sort(pairs_.begin(), pairs_.end());
+  for (std::size_t k = 0; k < n; ++k) sorted_[k] = pairs_[k].second;
+}
+
 void VoxelFilter::run(std::span<const preprocess::LabelledPoint> points, std::span<const std::uint32_t> selected,
                       const GroupVoxels& voxel_m, bool by_group, std::vector<preprocess::LabelledPoint>& out) {
   GroupVoxels inverse{};
@@ -38,16 +90,12 @@ void VoxelFilter::run(std::span<const preprocess::LabelledPoint> points, std::sp
     run.z += p.z_m;
     run.s += p.sweep_fraction;
   }
-  // Sorted by key, then by first point: the runs are numbered in order of their first point, so
-  // (key, number) pairs sort the same and move a third of the bytes.
-  order_.resize(runs_.size());
-  for (std::size_t r = 0; r < runs_.size(); ++r) order_[r] = {runs_[r].key, static_cast<std::uint32_t>(r)};
-  std::sort(order_.begin(), order_.end());
-  for (std::size_t begin = 0; begin < order_.size();) {
-    Run total = runs_[order_[begin].second];
+  sort_runs();
+  for (std::size_t begin = 0; begin < sorted_.size();) {
+    Run total = runs_[sorted_[begin]];
     std::size_t end = begin + 1;
-    for (; end < order_.size() && order_[end].first == total.key; ++end) {
-      const Run& run = runs_[order_[end].second];
+    for (; end < sorted_.size() && runs_[sorted_[end]].key == total.key; ++end) {
+      const Run& run = runs_[sorted_[end]];
       total.count += run.count;
       total.x += run.x;
       total.y += run.y;

@@ -35,8 +35,13 @@ class VoxelFilter {
     std::uint32_t count = 0;
     double x = 0.0, y = 0.0, z = 0.0, s = 0.0;
   };
+  /// sorted_: the runs' numbers in key order, a voxel's runs in order of their first point.
+  void sort_runs();
+
   std::vector<Run> runs_;
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> order_;  // (key, run), sorted
+  std::vector<std::uint32_t> sorted_;
+  std::vector<std::uint64_t> words_, scratch_;                  // sort_runs(): the radix sort's buffers
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> pairs_;  // sort_runs() without room in a word
 };
 
 }  // namespace saloam::features

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
+#include <random>
 #include <set>
 #include <tuple>
 
@@ -264,6 +266,64 @@ TEST(VoxelFilter, OneCentroidPerVoxelAndGroup) {
   out.clear();
   filter.run(points, all, voxels, false, out);
   EXPECT_EQ(out.size(), 3U);
+}
+
+// The filter against a plain one (a std::map of voxels, sums in point order) on random points
+// with runs along a line, both signs, every group: with 0.2 m voxels the runs are sorted as
+// packed words, with 1 mm voxels over a kilometre the packed fields do not fit in a word and the
+// (key, run) pairs are sorted instead. Same voxels, same order, same first points.
+TEST(VoxelFilter, SameVoxelsInTheSameOrderAsAPlainMapWhicheverSort) {
+  std::mt19937 rng(7);
+  for (const auto& [voxel, extent_m] : {std::pair{0.2F, 60.0F}, std::pair{0.001F, 500.0F}}) {
+    for (const bool by_group : {true, false}) {
+      std::uniform_real_distribution<float> coordinate(-extent_m, extent_m);
+      std::uniform_int_distribution<int> group(0, semantic::kLabelGroupCount - 1);
+      std::vector<LabelledPoint> points;
+      for (int line = 0; line < 300; ++line) {
+        const float x = coordinate(rng), y = coordinate(rng), z = coordinate(rng) / 20.0F;
+        const auto g = static_cast<semantic::LabelGroup>(group(rng));
+        for (int k = 0; k < 8; ++k) {  // consecutive points a few centimetres apart: runs
+          points.push_back(LabelledPoint{.x_m = x + 0.03F * static_cast<float>(k), .y_m = y, .z_m = z,
+                                         .sweep_fraction = static_cast<float>(points.size() % 10) / 10.0F,
+                                         .source_index = static_cast<std::uint32_t>(points.size()), .group = g});
+        }
+        if (line % 7 == 0) points.push_back(points[points.size() / 2]);  // back into an earlier voxel
+      }
+      std::vector<std::uint32_t> selected;
+      for (std::uint32_t i = 0; i < points.size(); i += 1 + i % 3) selected.push_back(i);
+      VoxelFilter::GroupVoxels voxels;
+      voxels.fill(voxel);
+      std::vector<LabelledPoint> out;
+      VoxelFilter filter;
+      filter.run(points, selected, voxels, by_group, out);
+
+      struct Sum {
+        std::uint32_t first = 0, count = 0;
+        double x = 0, y = 0, z = 0;
+      };
+      std::map<std::tuple<int, std::int64_t, std::int64_t, std::int64_t>, Sum> plain;
+      const float inverse = 1.0F / voxel;
+      for (const std::uint32_t i : selected) {
+        const LabelledPoint& p = points[i];
+        const int g = static_cast<int>(by_group ? p.group : semantic::LabelGroup::kInvalid);
+        const auto cell = [&](float v) { return static_cast<std::int64_t>(std::floor(v * inverse)); };
+        auto [it, added] = plain.try_emplace({g, cell(p.x_m), cell(p.y_m), cell(p.z_m)}, Sum{.first = i});
+        ++it->second.count;
+        it->second.x += p.x_m;
+        it->second.y += p.y_m;
+        it->second.z += p.z_m;
+      }
+      ASSERT_EQ(out.size(), plain.size()) << voxel << " m voxels";
+      std::size_t k = 0;
+      for (const auto& [key, sum] : plain) {
+        const LabelledPoint& c = out[k++];
+        EXPECT_EQ(c.source_index, points[sum.first].source_index);
+        EXPECT_NEAR(c.x_m, sum.x / sum.count, 1e-4);
+        EXPECT_NEAR(c.y_m, sum.y / sum.count, 1e-4);
+        EXPECT_NEAR(c.z_m, sum.z / sum.count, 1e-4);
+      }
+    }
+  }
 }
 
 TEST(FeatureExtractor, EmptyAndShortInput) {
