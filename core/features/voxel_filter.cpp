@@ -2,9 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
-
-#include "core/preprocess/radix_sort.hpp"
 
 namespace saloam::features {
 namespace {
@@ -26,51 +23,23 @@ std::uint64_t voxel_key(const preprocess::LabelledPoint& p, std::uint64_t group,
 }  // namespace
 
 // The runs are numbered in order of their first point, so (key, number) pairs sort as wanted.
-// Each of the key's fields (group, x, y, z, most significant first) spans far fewer values in a
-// scan than its 20 bits hold: one word per run of the fields' offsets from their minima, packed
-// as tightly as their spans allow, with the number below them, sorts the same, and a radix sort
-// of the words with their packing takes half of std::sort's time on the pairs (perf of
-// saloam-run, default drive: 0.61 against 1.27 % of the run's CPU). Spans too wide for a word
-// (1 mm voxels a kilometre across) sort the pairs.
+// The key's fields (group, x, y, z, most significant first) span far fewer values in a scan than
+// their 20 bits hold, so they and the number fit in a word for a radix sort (radix_sort.hpp),
+// which takes half of std::sort's time on the pairs (perf of saloam-run, default drive: 0.61
+// against 1.27 % of the run's CPU). Spans too wide for a word (1 mm voxels a kilometre across)
+// sort the pairs.
 void VoxelFilter::sort_runs() {
-  const std::size_t n = runs_.size();
-  sorted_.resize(n);
-  if (n == 0) return;
-  constexpr std::array<int, 4> kShift{60, 40, 20, 0};
-  constexpr std::array<std::uint64_t, 4> kFieldMask{0xF, 0xFFFFF, 0xFFFFF, 0xFFFFF};
-  const auto field = [&](std::uint64_t key, std::size_t f) { return (key >> kShift[f]) & kFieldMask[f]; };
-  std::array<std::uint64_t, 4> low{}, high{};
-  for (std::size_t f = 0; f < 4; ++f) low[f] = high[f] = field(runs_[0].key, f);
-  for (const Run& run : runs_) {
-    for (std::size_t f = 0; f < 4; ++f) {
-      const std::uint64_t v = field(run.key, f);
-      low[f] = std::min(low[f], v);
-      high[f] = std::max(high[f], v);
-    }
-  }
-  const int index_bits = std::bit_width(std::uint64_t{n - 1});
-  std::array<int, 4> bits{};
-  int total_bits = index_bits;
-  for (std::size_t f = 0; f < 4; ++f) {
-    bits[f] = std::bit_width(high[f] - low[f]);
-    total_bits += bits[f];
-  }
-  if (total_bits <= 64) {
-    words_.resize(n);
-    for (std::size_t r = 0; r < n; ++r) {
-      std::uint64_t w = 0;
-      for (std::size_t f = 0; f < 4; ++f) w = (w << bits[f]) | (field(runs_[r].key, f) - low[f]);
-      words_[r] = (w << index_bits) | r;  // index_bits 0: one run, r 0
-    }
-    preprocess::radix_sort(words_, scratch_, total_bits);
-    const std::uint64_t index_mask = (std::uint64_t{1} << index_bits) - 1;
-    for (std::size_t k = 0; k < n; ++k) sorted_[k] = static_cast<std::uint32_t>(words_[k] & index_mask);
-    return;
-  }
+  const auto n = static_cast<std::uint32_t>(runs_.size());
+  const auto fields = [this](std::uint32_t r) {
+    const std::uint64_t key = runs_[r].key;
+    constexpr std::uint64_t kAxis = (std::uint64_t{1} << 20) - 1;
+    return std::array<std::uint64_t, 4>{key >> 60, (key >> 40) & kAxis, (key >> 20) & kAxis, key & kAxis};
+  };
+  if (preprocess::sort_by_packed_fields<4>(n, fields, sort_buffers_, sorted_)) return;
   pairs_.resize(n);
-  for (std::size_t r = 0; r < n; ++r) pairs_[r] = {runs_[r].key, static_cast<std::uint32_t>(r)};
+  for (std::uint32_t r = 0; r < n; ++r) pairs_[r] = {runs_[r].key, r};
   std::sort(pairs_.begin(), pairs_.end());
-  for (std::size_t k = 0; k < n; ++k) sorted_[k] = pairs_[k].second;
+  for (std::uint32_t k = 0; k < n; ++k) sorted_[k] = pairs_[k].second;
 }
 
 void VoxelFilter::run(std::span<const preprocess::LabelledPoint> points, std::span<const std::uint32_t> selected,

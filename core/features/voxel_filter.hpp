@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/preprocess/labelled_point.hpp"
+#include "core/preprocess/radix_sort.hpp"
 #include "core/semantic/semantic_class.hpp"
 
 namespace saloam::features {
@@ -40,7 +41,7 @@ class VoxelFilter {
 
   std::vector<Run> runs_;
   std::vector<std::uint32_t> sorted_;
-  std::vector<std::uint64_t> words_, scratch_;                  // sort_runs(): the radix sort's buffers
+  preprocess::PackedSortBuffers sort_buffers_;
   std::vector<std::pair<std::uint64_t, std::uint32_t>> pairs_;  // sort_runs() without room in a word
 };
 

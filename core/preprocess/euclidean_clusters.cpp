@@ -2,12 +2,9 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 #include <limits>
 #include <utility>
-
-#include "core/preprocess/radix_sort.hpp"
 
 namespace saloam::preprocess {
 namespace {
@@ -78,40 +75,24 @@ bool EuclideanClusters::touching(std::span<const LabelledPoint> points, std::uin
 }
 
 // keyed_: (voxel key, point) for every point, sorted. The keys order the voxels' cells (x, y, z)
-// lexicographically, and so does one 64-bit word per point of the cells' offsets from their
-// minima, packed as tightly as their spans allow, with the point's index below them: when the
-// word has room, the sort is of those words (filter 1's movable clustering: 10-15 % faster than
-// with the sort of the pairs; a radix sort of the words, not std::sort, then took 0.16-0.18
-// instead of 0.37-0.44 ms a scan in saloamd), and gives the pairs' order.
+// lexicographically, and so do the cells' offsets from their minima packed into one word with
+// the point's index (radix_sort.hpp): when the word has room, the sort is of those words
+// (filter 1's movable clustering: 10-15 % faster than with the sort of the pairs; a radix sort
+// of the words, not std::sort, then took 0.16-0.18 instead of 0.37-0.44 ms a scan in saloamd),
+// and gives the pairs' order.
 void EuclideanClusters::sort_by_voxel(std::span<const LabelledPoint> points, float inverse_edge) {
   const auto cell = [inverse_edge](float v) { return static_cast<std::int64_t>(std::floor(v * inverse_edge)); };
   const auto n = static_cast<std::uint32_t>(points.size());
   cells_.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) cells_[i] = {cell(points[i].x_m), cell(points[i].y_m), cell(points[i].z_m)};
-  std::array<std::int64_t, 3> low = cells_[0], high = cells_[0];  // run() returns early without points
-  for (const auto& c : cells_) {
-    for (std::size_t a = 0; a < 3; ++a) {
-      low[a] = std::min(low[a], c[a]);
-      high[a] = std::max(high[a], c[a]);
-    }
-  }
-  std::array<int, 3> bits{};
-  for (std::size_t a = 0; a < 3; ++a) bits[a] = std::bit_width(static_cast<std::uint64_t>(high[a] - low[a]));
-  const int index_bits = std::bit_width(std::uint64_t{n - 1});
   keyed_.resize(n);
-  if (bits[0] + bits[1] + bits[2] + index_bits <= 64) {
-    words_.resize(n);
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const auto& c = cells_[i];
-      std::uint64_t w = static_cast<std::uint64_t>(c[0] - low[0]);
-      w = (w << bits[1]) | static_cast<std::uint64_t>(c[1] - low[1]);
-      w = (w << bits[2]) | static_cast<std::uint64_t>(c[2] - low[2]);
-      words_[i] = (w << index_bits) | i;  // index_bits 0: one point, i 0
-    }
-    radix_sort(words_, sorted_words_, bits[0] + bits[1] + bits[2] + index_bits);
-    const std::uint64_t index_mask = (std::uint64_t{1} << index_bits) - 1;
+  const auto fields = [this](std::uint32_t i) {
+    const auto& c = cells_[i];
+    return std::array<std::uint64_t, 3>{order_preserving(c[0]), order_preserving(c[1]), order_preserving(c[2])};
+  };
+  if (sort_by_packed_fields<3>(n, fields, sort_buffers_, sorted_points_)) {
     for (std::uint32_t k = 0; k < n; ++k) {
-      const auto i = static_cast<std::uint32_t>(words_[k] & index_mask);
+      const std::uint32_t i = sorted_points_[k];
       keyed_[k] = {pack(cells_[i][0], cells_[i][1], cells_[i][2]), i};
     }
     return;

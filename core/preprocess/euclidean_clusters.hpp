@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/preprocess/labelled_point.hpp"
+#include "core/preprocess/radix_sort.hpp"
 
 namespace saloam::preprocess {
 
@@ -30,8 +31,8 @@ class EuclideanClusters {
 
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed_;  // (voxel key, point), sorted
   std::vector<std::array<std::int64_t, 3>> cells_;             // per point: its voxel's cell
-  std::vector<std::uint64_t> words_;                           // sort_by_voxel(): cell offsets and point
-  std::vector<std::uint64_t> sorted_words_;                    // sort_by_voxel(): the radix sort's other buffer
+  PackedSortBuffers sort_buffers_;                             // sort_by_voxel()
+  std::vector<std::uint32_t> sorted_points_;                   // sort_by_voxel(): points in voxel order
   std::vector<std::uint64_t> voxel_key_;                       // per voxel, ascending
   std::vector<std::uint32_t> voxel_begin_;                     // per voxel + 1: range in keyed_
   std::vector<std::uint32_t> parent_;                          // union-find over voxels
