@@ -34,7 +34,10 @@ template <std::size_t N, typename Fields>
 bool sort_by_packed_fields(std::uint32_t n, const Fields& fields, PackedSortBuffers& buffers,
                            std::vector<std::uint32_t>& sorted) {
   sorted.resize(n);
-  if (n == 0) return true;
+  if (n <= 1) {  // sorted; and below, with an index bit, no field can take all 64 bits (no shift by 64)
+    if (n == 1) sorted[0] = 0;
+    return true;
+  }
   std::array<std::uint64_t, N> low = fields(0), high = low;
   for (std::uint32_t i = 1; i < n; ++i) {
     const std::array<std::uint64_t, N> f = fields(i);
@@ -57,7 +60,7 @@ bool sort_by_packed_fields(std::uint32_t n, const Fields& fields, PackedSortBuff
     const std::array<std::uint64_t, N> f = fields(i);
     std::uint64_t w = 0;
     for (std::size_t a = 0; a < N; ++a) w = (w << bits[a]) | (f[a] - low[a]);
-    words[i] = (w << index_bits) | i;  // index_bits 0: one index, i 0
+    words[i] = (w << index_bits) | i;
   }
   radix_sort(words, buffers.scratch, total_bits);
   const std::uint64_t index_mask = (std::uint64_t{1} << index_bits) - 1;
