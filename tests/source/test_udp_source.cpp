@@ -39,8 +39,9 @@ TEST(UdpSource, ReceivesQueuedDatagramsInBatchesWithKernelStamps) {
   for (std::uint32_t i = 0; i < 100; ++i) ASSERT_TRUE(sender.send(source.local_endpoint(), numbered_payload(i)));
   const std::int64_t after_ns = realtime_ns();
 
+  // Not monotonic here: while the kernel turns arrival stamping on (below), the datagrams queued
+  // before it are stamped at the read and those after at their arrival, which is earlier.
   velodyne::RawPacket packet;
-  std::int64_t previous_ns = 0;
   for (std::uint32_t i = 0; i < 100; ++i) {
     ASSERT_EQ(source.read(packet, 1s), ReadResult::kPacket) << i;
     const auto expected = numbered_payload(i);
@@ -51,8 +52,6 @@ TEST(UdpSource, ReceivesQueuedDatagramsInBatchesWithKernelStamps) {
     EXPECT_EQ(packet.source_port, sender.local().port);
     EXPECT_GE(packet.host_stamp_ns, before_ns);
     EXPECT_LE(packet.host_stamp_ns, realtime_ns());
-    EXPECT_GE(packet.host_stamp_ns, previous_ns);
-    previous_ns = packet.host_stamp_ns;
   }
   EXPECT_EQ(source.read(packet, 0ms), ReadResult::kNoData);
   (void)after_ns;
@@ -64,9 +63,12 @@ TEST(UdpSource, ReceivesQueuedDatagramsInBatchesWithKernelStamps) {
   for (std::uint32_t i = 100; i < 110; ++i) ASSERT_TRUE(sender.send(source.local_endpoint(), numbered_payload(i)));
   const std::int64_t sent_ns = realtime_ns();
   std::this_thread::sleep_for(50ms);
+  std::int64_t previous_ns = 0;
   for (std::uint32_t i = 100; i < 110; ++i) {
     ASSERT_EQ(source.read(packet, 1s), ReadResult::kPacket);
     EXPECT_LE(packet.host_stamp_ns, sent_ns) << "kernel arrival stamp, not the read time";
+    EXPECT_GE(packet.host_stamp_ns, previous_ns) << "arrival stamps follow the arrival order";
+    previous_ns = packet.host_stamp_ns;
   }
   const UdpStats& stats = source.stats();
   EXPECT_EQ(stats.datagrams, 110u);
