@@ -1,6 +1,7 @@
 #include "core/mapping/visibility_image.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <utility>
@@ -116,11 +117,11 @@ bool VisibilityImage::lookup(const Eigen::Vector3f& p_end, VisibilitySample& sam
   sample.center_range_m = center.range_m;
   sample.center_group = center.group;
   float nearest = center.range_m;
+  // The neighbour columns, wrapped once here rather than by a division per pixel.
+  const std::array<int, 3> neighbours{column == 0 ? columns_ - 1 : column - 1, column,
+                                      column + 1 == columns_ ? 0 : column + 1};
   for (int r = std::max(0, row - 1); r <= std::min(rows_ - 1, row + 1); ++r) {
-    for (int dc = -1; dc <= 1; ++dc) {
-      const int c = (column + dc + columns_) % columns_;
-      nearest = std::min(nearest, pixel(r, c).range_m);
-    }
+    for (const int c : neighbours) nearest = std::min(nearest, pixel(r, c).range_m);
   }
   sample.neighbourhood_range_m = nearest;
   return true;
