@@ -86,10 +86,30 @@ static std::int64_t nearest_in_row(const range_image::RangeImage& image, int r, 
 // On two threads, one taking the even rows and one the odd (the ground is mostly in the lower
 // rows): each finds its feet, and only then are they released (a foot's test reads the ground
 // below the wall, which must not change under it).
+//
+// A wall's return above a foot is the nearest of the three cells above it and is not ground, so
+// where those cells hold only ground (or nothing) there is no wall: most of the ground. A byte
+// per cell says whether it holds a return that is not ground (from the ground before any foot is
+// released), and the search for the nearest return runs only where one of the three does.
 void RuleBasedLabeller::release_feet() {
   const FootConfig& c = config_.feet;
   if (!c.enabled) return;
   const std::span<const std::uint32_t> order = image_.order();
+  const int columns = image_.columns();
+  cell_not_ground_.assign(static_cast<std::size_t>(image_.rows()) * static_cast<std::size_t>(columns), 0);
+  // In two halves of the rows: each writes its own rows' cells.
+  parallel::for_halves(helper_.get(), static_cast<std::size_t>(image_.rows()), [&](std::size_t begin, std::size_t end) {
+    for (std::uint32_t k = image_.row_begin(static_cast<int>(begin)); k < image_.row_begin(static_cast<int>(end)); ++k) {
+      const std::uint32_t i = order[k];
+      if (!ground_result_.ground[i]) {
+        cell_not_ground_[static_cast<std::size_t>(image_.row(i)) * static_cast<std::size_t>(columns) + image_.column(i)] = 1;
+      }
+    }
+  });
+  const auto not_ground_above = [&](int r, int column) {
+    const std::uint8_t* const row = cell_not_ground_.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(columns);
+    return (row[image_.wrap_column(column - 1)] | row[column] | row[image_.wrap_column(column + 1)]) != 0;
+  };
   const auto find = [&](int first_row, std::vector<std::uint32_t>& feet) {
     feet.clear();
     for (int r = first_row; r + c.rings < image_.rows(); r += 2) {
@@ -99,6 +119,10 @@ void RuleBasedLabeller::release_feet() {
         std::uint32_t below = i;
         bool wall = true;
         for (int up = 1; up <= c.rings && wall; ++up) {
+          if (!not_ground_above(r + up, image_.column(i))) {
+            wall = false;
+            break;
+          }
           const std::int64_t j = nearest_in_row(image_, r + up, image_.column(i), image_.azimuth(i));
           wall = j >= 0 && !ground_result_.ground[static_cast<std::size_t>(j)] &&
                  std::fabs(image_.range_xy(static_cast<std::uint32_t>(j)) - image_.range_xy(below)) < c.max_offset_m &&
