@@ -394,6 +394,47 @@ TEST(Labeller, SyntheticStreetObjects) {
   EXPECT_EQ(again, labels);
 }
 
+// The lowest returns on a wall lie within the ground plane's inlier distance, so the ground
+// segmenter takes them; the feet rule gives them back to the wall when the rings above them are
+// the wall (not ground, at the same horizontal range, higher). Ground in the open, with only
+// ground above, stays ground.
+TEST(Labeller, AWallsFootIsTheWallNotTheGround) {
+  test::SyntheticScene scene;
+  scene.noise_m = 0.005F;
+  const float g = scene.ground_z_m;
+  scene.boxes.push_back({{-20.0F, -12.5F, g}, {20.0F, -12.0F, g + 6.0F}});  // a long wall 12 m to the right
+  const Scan scan = test::render(scene);
+  const auto count = [&](bool feet) {
+    labeller::LabellerConfig config;
+    config.feet.enabled = feet;
+    labeller::RuleBasedLabeller labeller(config);
+    std::vector<semantic::LabelWord> labels;
+    labeller.label(scan, labels);
+    std::pair<int, int> foot_ground{0, 0}, open_ground{0, 0};  // (points, labelled ground)
+    for (std::size_t i = 0; i < scan.points.size(); ++i) {
+      const auto& p = scan.points[i];
+      const bool ground = semantic::is_ground(semantic::semantic_id(labels[i]));
+      if (test::box_of(scene, p) == 0 && p.z_m < g + 0.1F) {
+        ++foot_ground.first;
+        foot_ground.second += ground;
+      } else if (p.z_m < g + 0.03F && p.y_m > -10.0F && std::hypot(p.x_m, p.y_m) > 3.0F) {
+        ++open_ground.first;
+        open_ground.second += ground;
+      }
+    }
+    return std::pair{foot_ground, open_ground};
+  };
+  const auto [foot_off, open_off] = count(false);
+  const auto [foot_on, open_on] = count(true);
+  // Measured: without the rule 257 of the wall's 308 lowest returns are ground, with it 131.
+  ASSERT_GT(foot_off.first, 200);
+  EXPECT_GT(foot_off.second, foot_off.first / 2);
+  EXPECT_LT(static_cast<double>(foot_on.second), 0.6 * foot_off.second);
+  ASSERT_GT(open_on.first, 50000);
+  EXPECT_EQ(open_on.second, open_off.second);
+  EXPECT_GT(static_cast<double>(open_on.second) / open_on.first, 0.99);
+}
+
 TEST(Labeller, SidewalkBehindACurbIsNotRoad) {
   test::SyntheticScene scene;
   scene.noise_m = 0.005F;
