@@ -110,30 +110,44 @@ void RuleBasedLabeller::release_feet() {
     const std::uint8_t* const row = cell_not_ground_.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(columns);
     return (row[image_.wrap_column(column - 1)] | row[column] | row[image_.wrap_column(column + 1)]) != 0;
   };
-  const auto find = [&](int first_row, std::vector<std::uint32_t>& feet) {
-    feet.clear();
+  // First the ground returns with a cell holding a return that is not ground above them, in a
+  // loop that makes no call (so that it keeps its pointers in registers), then the full test of
+  // those few.
+  const auto find = [&](int first_row, std::vector<std::uint32_t>& candidates, std::vector<std::uint32_t>& feet) {
+    const std::uint32_t* const ord = order.data();
+    const std::uint8_t* const ground = ground_result_.ground.data();
+    candidates.resize(order.size());
+    std::uint32_t* const candidate = candidates.data();
+    std::size_t count = 0;
     for (int r = first_row; r + c.rings < image_.rows(); r += 2) {
-      for (std::uint32_t k = image_.row_begin(r); k < image_.row_end(r); ++k) {
-        const std::uint32_t i = order[k];
-        if (!ground_result_.ground[i]) continue;
-        std::uint32_t below = i;
-        bool wall = true;
-        for (int up = 1; up <= c.rings && wall; ++up) {
-          if (!not_ground_above(r + up, image_.column(i))) {
-            wall = false;
-            break;
-          }
-          const std::int64_t j = nearest_in_row(image_, r + up, image_.column(i), image_.azimuth(i));
-          wall = j >= 0 && !ground_result_.ground[static_cast<std::size_t>(j)] &&
-                 std::fabs(image_.range_xy(static_cast<std::uint32_t>(j)) - image_.range_xy(below)) < c.max_offset_m &&
-                 image_.z(static_cast<std::uint32_t>(j)) > image_.z(below);
-          if (wall) below = static_cast<std::uint32_t>(j);
-        }
-        if (wall) feet.push_back(i);
+      const std::uint32_t end = image_.row_end(r);
+      for (std::uint32_t k = image_.row_begin(r); k < end; ++k) {
+        const std::uint32_t i = ord[k];
+        if (ground[i] && not_ground_above(r + 1, image_.column(i))) candidate[count++] = i;
       }
     }
+    feet.clear();
+    for (std::size_t n = 0; n < count; ++n) {
+      const std::uint32_t i = candidate[n];
+      const int r = image_.row(i);
+      std::uint32_t below = i;
+      bool wall = true;
+      for (int up = 1; up <= c.rings && wall; ++up) {
+        if (!not_ground_above(r + up, image_.column(i))) {
+          wall = false;
+          break;
+        }
+        const std::int64_t j = nearest_in_row(image_, r + up, image_.column(i), image_.azimuth(i));
+        wall = j >= 0 && !ground[static_cast<std::size_t>(j)] &&
+               std::fabs(image_.range_xy(static_cast<std::uint32_t>(j)) - image_.range_xy(below)) < c.max_offset_m &&
+               image_.z(static_cast<std::uint32_t>(j)) > image_.z(below);
+        if (wall) below = static_cast<std::uint32_t>(j);
+      }
+      if (wall) feet.push_back(i);
+    }
   };
-  parallel::fork_join(helper_.get(), [&] { find(0, feet_[0]); }, [&] { find(1, feet_[1]); });
+  parallel::fork_join(
+      helper_.get(), [&] { find(0, foot_candidates_[0], feet_[0]); }, [&] { find(1, foot_candidates_[1], feet_[1]); });
   for (const std::vector<std::uint32_t>& feet : feet_) {
     for (std::uint32_t i : feet) ground_result_.ground[i] = 0;
   }

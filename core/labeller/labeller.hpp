@@ -142,6 +142,7 @@ class RuleBasedLabeller {
   std::vector<std::uint8_t> outlier_;
   std::array<std::vector<std::uint32_t>, 2> feet_;  // found on the even rows, on the odd
   std::vector<std::uint8_t> cell_not_ground_;         // per range-image cell: a return that is not ground
+  std::array<std::vector<std::uint32_t>, 2> foot_candidates_;  // release_feet(): ground with such a cell above
   std::vector<std::uint8_t> mask_;
   std::vector<std::uint8_t> group_;
   std::vector<float> roughness_;
