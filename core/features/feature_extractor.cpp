@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cstring>
 #include <functional>
-#include <utility>
+
+#include "core/parallel/counting_sort.hpp"
 
 namespace saloam::features {
 namespace {
@@ -47,33 +48,20 @@ void FeatureExtractor::extract_all_but_planes(std::span<const preprocess::Labell
   split_ = 0;
   if (n == 0) return;
 
-  // Group by ring, keeping each ring's order (a stable counting sort): a decoder interleaves
-  // the lasers, KITTI stores them top line first. In two halves of the points: each counts
-  // its points per ring, then scatters them; a ring holds the lower half's, then the upper's.
-  const std::size_t mid = n / 2;
-  const auto count = [&](std::size_t begin, std::size_t end, RingSlots& counts) {
-    counts.fill(0);
-    for (std::size_t i = begin; i < end; ++i) ++counts[points[i].ring];
-  };
-  parallel::fork_join(
-      helper_, [&] { count(0, mid, ring_slot_[0]); }, [&] { count(mid, n, ring_slot_[1]); });
-  std::size_t rings = 0;
-  for (std::size_t r = 0; r < kMaxRings; ++r) {
-    if (ring_slot_[0][r] + ring_slot_[1][r] > 0) rings = r + 1;
-  }
-  ring_begin_.resize(rings + 1);
-  std::uint32_t slot = 0;
-  for (std::size_t r = 0; r < rings; ++r) {
-    ring_begin_[r] = slot;
-    for (RingSlots& cursor : ring_slot_) slot += std::exchange(cursor[r], slot);
-  }
-  ring_begin_[rings] = slot;
+  // Group by ring, keeping each ring's order (a stable counting sort, in two halves of the
+  // points): a decoder interleaves the lasers, KITTI stores them top line first.
   ordered_.resize(n);
-  const auto scatter = [&](std::size_t begin, std::size_t end, RingSlots& cursor) {
-    for (std::size_t i = begin; i < end; ++i) ordered_[cursor[points[i].ring]++] = points[i];
-  };
-  parallel::fork_join(
-      helper_, [&] { scatter(0, mid, ring_slot_[0]); }, [&] { scatter(mid, n, ring_slot_[1]); });
+  parallel::counting_sort_in_halves(
+      helper_, n, kMaxRings, ring_slot_, ring_begin_,
+      [&](std::size_t begin, std::size_t end, std::vector<std::uint32_t>& counts) {
+        for (std::size_t i = begin; i < end; ++i) ++counts[points[i].ring];
+      },
+      [&](std::size_t begin, std::size_t end, std::vector<std::uint32_t>& cursor) {
+        for (std::size_t i = begin; i < end; ++i) ordered_[cursor[points[i].ring]++] = points[i];
+      });
+  std::size_t rings = kMaxRings;  // up to the last ring with points
+  while (rings > 0 && ring_begin_[rings - 1] == ring_begin_[rings]) --rings;
+  ring_begin_.resize(rings + 1);
 
   curvature_.assign(n, 0.0F);
   candidate_.assign(n, 0);

@@ -87,8 +87,7 @@ class FeatureExtractor {
   std::vector<std::uint8_t> picked_;
   std::vector<std::int8_t> kind_;  // A-LOAM cloudLabel: 2 sharp, 1 less sharp, -1 flat, 0 other
   static constexpr std::size_t kMaxRings = 256;  // a ring is one byte
-  using RingSlots = std::array<std::uint32_t, kMaxRings>;
-  std::array<RingSlots, 2> ring_slot_{};      // grouping by ring, per half: counts, then cursors
+  std::array<std::vector<std::uint32_t>, 2> ring_slot_;  // grouping by ring, per half: counts, then cursors
   std::size_t split_ = 0;                    // rings [0, split_) here, the rest on the helper
   RingScratch here_, helper_scratch_;
   FeatureSet helper_part_;  // the helper's rings, appended to the caller's

@@ -5,7 +5,8 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <utility>
+
+#include "core/parallel/counting_sort.hpp"
 
 namespace saloam::ground {
 namespace {
@@ -166,38 +167,27 @@ void GroundSegmenter::segment(const range_image::RangeImage& image, GroundResult
   out.reference.assign(static_cast<std::size_t>(bins), flat_ground(config_.sensor_height_m));
 
   // Counting sort of the points into their bins, in range-image order (deterministic), in
-  // halves of that order: each half counts its points per bin; a bin holds the lower half's
-  // points, then the upper half's.
+  // halves of that order.
   const std::span<const std::uint32_t> order = image.order();
-  const std::size_t mid = order.size() / 2;
   bin_of_.assign(n, -1);
-  const auto count_bins = [&](std::size_t begin, std::size_t end, std::vector<std::uint32_t>& counts) {
-    counts.assign(static_cast<std::size_t>(bins), 0);
-    for (std::size_t k = begin; k < end; ++k) {
-      const std::uint32_t i = order[k];
-      const int b = zones_.bin_of(image.range_xy(i), image.azimuth(i));
-      bin_of_[i] = b;
-      if (b >= 0) ++counts[static_cast<std::size_t>(b)];
-    }
-  };
-  parallel::fork_join(
-      helper_, [&] { count_bins(0, mid, bin_cursor_[0]); }, [&] { count_bins(mid, order.size(), bin_cursor_[1]); });
-  bin_begin_.resize(static_cast<std::size_t>(bins) + 1);
-  std::uint32_t placed = 0;
-  for (std::size_t b = 0; b < static_cast<std::size_t>(bins); ++b) {
-    bin_begin_[b] = placed;
-    for (std::vector<std::uint32_t>& cursor : bin_cursor_) placed += std::exchange(cursor[b], placed);
-  }
-  bin_begin_[static_cast<std::size_t>(bins)] = placed;
-  bin_points_.resize(placed);
-  const auto scatter = [&](std::size_t begin, std::size_t end, std::vector<std::uint32_t>& cursor) {
-    for (std::size_t k = begin; k < end; ++k) {
-      const std::uint32_t i = order[k];
-      if (bin_of_[i] >= 0) bin_points_[cursor[static_cast<std::size_t>(bin_of_[i])]++] = i;
-    }
-  };
-  parallel::fork_join(
-      helper_, [&] { scatter(0, mid, bin_cursor_[0]); }, [&] { scatter(mid, order.size(), bin_cursor_[1]); });
+  bin_points_.resize(order.size());  // room for every point; trimmed to those in a bin below
+  parallel::counting_sort_in_halves(
+      helper_, order.size(), static_cast<std::size_t>(bins), bin_cursor_, bin_begin_,
+      [&](std::size_t begin, std::size_t end, std::vector<std::uint32_t>& counts) {
+        for (std::size_t k = begin; k < end; ++k) {
+          const std::uint32_t i = order[k];
+          const int b = zones_.bin_of(image.range_xy(i), image.azimuth(i));
+          bin_of_[i] = b;
+          if (b >= 0) ++counts[static_cast<std::size_t>(b)];
+        }
+      },
+      [&](std::size_t begin, std::size_t end, std::vector<std::uint32_t>& cursor) {
+        for (std::size_t k = begin; k < end; ++k) {
+          const std::uint32_t i = order[k];
+          if (bin_of_[i] >= 0) bin_points_[cursor[static_cast<std::size_t>(bin_of_[i])]++] = i;
+        }
+      });
+  bin_points_.resize(bin_begin_[static_cast<std::size_t>(bins)]);
 
   std::vector<float> ring_flatness;
   for (int k = 0; k < zones_.concentric_ring_count(); ++k) {
