@@ -133,7 +133,7 @@ void RuleBasedLabeller::release_feet() {
       std::uint32_t below = i;
       bool wall = true;
       for (int up = 1; up <= c.rings && wall; ++up) {
-        if (!not_ground_above(r + up, image_.column(i))) {
+        if (up > 1 && !not_ground_above(r + up, image_.column(i))) {  // the ring above: known
           wall = false;
           break;
         }
