@@ -55,9 +55,11 @@ Correction correction_of(const mapping::MappingOutput& out) {
 
 }  // namespace
 
-Pipeline::Pipeline(PipelineConfig config, std::unique_ptr<semantic::LabelSource> labels)
+Pipeline::Pipeline(PipelineConfig config, std::unique_ptr<semantic::LabelSource> labels,
+                   std::function<void()> result_ready)
     : config_(checked(config)),
       labels_(std::move(labels)),
+      result_ready_(std::move(result_ready)),
       odometry_(config.odometry),
       mapping_(config.mapping),
       composer_(config.pose),
@@ -229,13 +231,13 @@ void Pipeline::odometry_loop() {
         to_mapping_.push_wait(to_mapping);
       } else {
         compose(to_mapping, false, result);
-        results_.push_wait(result);
+        deliver(result);
       }
     } else {
       // Real time: the pose goes out first; the next scan's reference and mapping's input after.
       describe(index, to_mapping, result);
       compose(to_mapping, mapping_dropped, result);
-      results_.try_push(result);
+      deliver(result);
       odometry_.finish(to_mapping.odometry);
       if (config_.mapping_enabled) mapping_dropped = hand_over_dropping(to_mapping);
     }
@@ -245,7 +247,7 @@ void Pipeline::odometry_loop() {
   }
   pending_results_.close();
   to_mapping_.close();
-  if (!(lockstep && config_.mapping_enabled)) results_.close();  // else mapping's, once it has drained
+  if (!(lockstep && config_.mapping_enabled)) end_results();  // else mapping's, once it has drained
 }
 
 // Odometry's report on the scan (the odometry thread: it reads the odometry's features).
@@ -275,6 +277,21 @@ void Pipeline::compose(const mapping::MappingInput& scan, bool mapping_dropped, 
 
 // Real time: hands the scan to mapping without waiting (drop-oldest: never refused); true when
 // that dropped a scan mapping had not taken yet.
+void Pipeline::deliver(ScanResult& result) {
+  if (config_.mode == PipelineMode::kLockstep) {
+    results_.push_wait(result);
+  } else {
+    results_.try_push(result);  // a full queue drops its oldest result: the consumer is behind
+  }
+  if (result_ready_) result_ready_();
+}
+
+void Pipeline::end_results() {
+  results_.close();
+  results_ended_.store(true, std::memory_order_release);
+  if (result_ready_) result_ready_();
+}
+
 bool Pipeline::hand_over_dropping(mapping::MappingInput& scan) {
   to_mapping_.try_push(scan);
   const ring::RingCounters counters = to_mapping_.counters();
@@ -318,7 +335,7 @@ void Pipeline::mapping_loop() {
     }
     if (pending) {
       compose(input, false, result);
-      results_.push_wait(result);
+      deliver(result);
     }
     mapping_step(input, out);
     mapping_cpu_s_.store(thread_cpu_s(), std::memory_order_relaxed);
@@ -326,7 +343,7 @@ void Pipeline::mapping_loop() {
     mapping_reports_.try_push(out);
   }
   mapping_reports_.close();
-  if (composes) results_.close();  // the last result is pushed
+  if (composes) end_results();  // the last result is pushed
 }
 
 }  // namespace saloam::pipeline

@@ -22,6 +22,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -117,7 +118,10 @@ struct PipelineStats {
 class Pipeline {
  public:
   /// `labels` labels the scans pushed without labels (owned; called on the odometry thread).
-  explicit Pipeline(PipelineConfig config = {}, std::unique_ptr<semantic::LabelSource> labels = nullptr);
+  /// `result_ready`, if set, is called on the thread that queued a result, right after it did,
+  /// and once more when the results end: a consumer's wake-up, which must not block.
+  explicit Pipeline(PipelineConfig config = {}, std::unique_ptr<semantic::LabelSource> labels = nullptr,
+                    std::function<void()> result_ready = {});
   ~Pipeline();  ///< finishes (drains) and joins the threads
   Pipeline(const Pipeline&) = delete;
   Pipeline& operator=(const Pipeline&) = delete;
@@ -143,6 +147,8 @@ class Pipeline {
   /// Consumer thread: the next result, without waiting; false if none is ready. Lockstep: the
   /// odometry thread waits while the result queue is full, so pop results after each push.
   bool try_pop(ScanResult& out);
+  /// Any thread: a result is queued (try_pop() will find it), or the results have ended.
+  bool result_waiting() const { return results_.size_approx() > 0 || results_ended_.load(std::memory_order_acquire); }
   /// Waits for the next result; false once finish() was called and every result was delivered.
   bool pop(ScanResult& out);
   /// Mapping's per-scan report, a second queue that never makes mapping wait: when the
@@ -174,10 +180,15 @@ class Pipeline {
   void describe(std::uint64_t index, const mapping::MappingInput& scan, ScanResult& result);
   void compose(const mapping::MappingInput& scan, bool mapping_dropped, ScanResult& result);
   bool hand_over_dropping(mapping::MappingInput& scan);
+  /// Queues a result for the consumer (lockstep: waits for room) and rings its wake-up.
+  void deliver(ScanResult& result);
+  /// No more results: closes their queue and rings the wake-up.
+  void end_results();
   void mapping_step(const mapping::MappingInput& input, mapping::MappingOutput& out);
 
   PipelineConfig config_;
   std::unique_ptr<semantic::LabelSource> labels_;
+  std::function<void()> result_ready_;
   semantic::ScanLabels scan_labels_;
   odometry::LidarOdometry odometry_;
   mapping::FrameToMap mapping_;
@@ -199,6 +210,7 @@ class Pipeline {
   std::atomic<double> odometry_cpu_s_{0.0};
   std::atomic<double> mapping_cpu_s_{0.0};
   std::atomic<bool> finished_{false};
+  std::atomic<bool> results_ended_{false};
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> stop_discarded_{0};
   std::atomic<std::uint64_t> stop_discarded_mapping_{0};

@@ -127,7 +127,8 @@ Daemon::Daemon(settings::DaemonConfig config)
   // there, and let it poll through the gaps between a stage's forks. Lossless (a replay at
   // --rate max) every CPU is busy: the kernel's choice is better, and polling takes cycles.
   parallel::set_other_cpus_idle(!mode_.lossless);
-  pipeline_ = std::make_unique<pipeline::Pipeline>(pipeline_config(c, mode_));  // names its threads
+  pipeline_ = std::make_unique<pipeline::Pipeline>(pipeline_config(c, mode_), nullptr,  // names its threads
+                                                   [this] { publisher_bell_.ring(); });
   warm_up();
 
   ReceiverConfig receiver;
@@ -145,7 +146,8 @@ Daemon::Daemon(settings::DaemonConfig config)
   label_stage_ = std::make_unique<LabelStage>(scans_, spare_buffers_, labels_bell_, decoder_control_, *labeller_, *pipeline_,
                                               labels_events_, labels_control_);
   // Latency needs host receive stamps: live packets, or a paced (restamped) replay.
-  publisher_stage_ = std::make_unique<PublisherStage>(*pipeline_, labels_control_, *label_stage_, can_.get(), udp_.get(),
+  publisher_stage_ = std::make_unique<PublisherStage>(*pipeline_, publisher_bell_, labels_control_, *label_stage_,
+                                                      can_.get(), udp_.get(),
                                                       publisher_events_, publisher_control_, !mode_.lossless,
                                                       HeldPoseConfig{std::int64_t{c.status.held_pose_period_ms} * kMs});
   for (auto* queue : {&receiver_events_, &decoder_events_, &labels_events_, &publisher_events_}) drain_.add(*queue);

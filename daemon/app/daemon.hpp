@@ -92,6 +92,7 @@ class Daemon {
   SpareBuffers spare_buffers_;
   Doorbell decoder_bell_;
   Doorbell labels_bell_;
+  Doorbell publisher_bell_;  // rung by the pipeline's threads: declared before pipeline_, destroyed after
   logging::EventQueue receiver_events_, decoder_events_, labels_events_, publisher_events_;
   StageControl receiver_control_, decoder_control_, labels_control_, publisher_control_;
   std::unique_ptr<ScanLabeller> labeller_;

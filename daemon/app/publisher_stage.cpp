@@ -7,14 +7,17 @@
 
 namespace saloam::app {
 namespace {
-// The pipeline offers no wake-up for its results: poll. 0.5 ms bounds the added latency.
-constexpr std::chrono::microseconds kPollInterval{500};
+// The pipeline rings the bell with each result; without one the thread still wakes this often
+// for its heartbeat, the CAN interface's errors and the held pose.
+constexpr std::chrono::milliseconds kIdleWait{10};
 }  // namespace
 
-PublisherStage::PublisherStage(pipeline::Pipeline& pipeline, const StageControl& upstream, const LabelStage& labels,
-                               can::CanPublisher* can, udp_pose::UdpPublisher* udp, logging::EventQueue& events,
-                               StageControl& control, bool measure_latency, HeldPoseConfig held)
+PublisherStage::PublisherStage(pipeline::Pipeline& pipeline, Doorbell& own_bell, const StageControl& upstream,
+                               const LabelStage& labels, can::CanPublisher* can, udp_pose::UdpPublisher* udp,
+                               logging::EventQueue& events, StageControl& control, bool measure_latency,
+                               HeldPoseConfig held)
     : pipeline_(&pipeline),
+      own_bell_(&own_bell),
       upstream_(&upstream),
       labels_(&labels),
       can_(can),
@@ -85,7 +88,7 @@ void PublisherStage::run(std::stop_token stop) {
     }
     if (can_ != nullptr) can_->poll(monotonic_ns());  // re-open a missing interface, read error frames
     if (sensor_lost_.load(std::memory_order_relaxed)) publish_held(monotonic_ns());
-    std::this_thread::sleep_for(kPollInterval);
+    own_bell_->wait(kIdleWait, [this] { return pipeline_->result_waiting() || upstream_->finished(); });
   }
   control_->set_finished();
 }

@@ -9,6 +9,7 @@
 #include <optional>
 #include <thread>
 
+#include "daemon/app/doorbell.hpp"
 #include "daemon/app/label_stage.hpp"
 #include "core/pipeline/pipeline.hpp"
 #include "daemon/app/stage_control.hpp"
@@ -36,12 +37,13 @@ struct HeldPoseConfig {
 
 class PublisherStage {
  public:
-  /// `can` / `udp` may be null (disabled). `upstream`: the labeller (after it finished, the
-  /// pipeline's results end). `measure_latency` off for lossless replays, whose host stamps
-  /// are capture times.
-  PublisherStage(pipeline::Pipeline& pipeline, const StageControl& upstream, const LabelStage& labels, can::CanPublisher* can,
-                 udp_pose::UdpPublisher* udp, logging::EventQueue& events, StageControl& control,
-                 bool measure_latency = true, HeldPoseConfig held = {});
+  /// `can` / `udp` may be null (disabled). `own_bell`: the bell the pipeline rings with each
+  /// result (its result_ready). `upstream`: the labeller (after it finished, the pipeline's
+  /// results end). `measure_latency` off for lossless replays, whose host stamps are capture
+  /// times.
+  PublisherStage(pipeline::Pipeline& pipeline, Doorbell& own_bell, const StageControl& upstream, const LabelStage& labels,
+                 can::CanPublisher* can, udp_pose::UdpPublisher* udp, logging::EventQueue& events,
+                 StageControl& control, bool measure_latency = true, HeldPoseConfig held = {});
 
   void start();
   void stop() { thread_.stop(); }
@@ -63,6 +65,7 @@ class PublisherStage {
   void publish_held(std::int64_t now_ns);
 
   pipeline::Pipeline* pipeline_;
+  Doorbell* own_bell_;
   const StageControl* upstream_;
   const LabelStage* labels_;
   can::CanPublisher* can_;

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -452,6 +453,49 @@ TEST(Pipeline, MapSnapshotWhileRunningAndWhileIdle) {
     ASSERT_EQ((*idle)[i].point.y_m, final_map[i].point.y_m) << i;
     ASSERT_EQ((*idle)[i].point.z_m, final_map[i].point.z_m) << i;
     ASSERT_EQ((*idle)[i].point.stability, final_map[i].point.stability) << i;
+  }
+}
+
+// The consumer's wake-up (the daemon's publisher sleeps on it): rung once per result, after the
+// result is queued, and once when the results end; result_waiting() says whether to pop.
+TEST(Pipeline, RingsTheConsumerWithEachResultAndAtTheEnd) {
+  for (const PipelineMode mode : {PipelineMode::kRealTime, PipelineMode::kLockstep}) {
+    SCOPED_TRACE(mode == PipelineMode::kRealTime ? "real time" : "lockstep");
+    test::Scene scene = test::Scene::street(40.0, 42);
+    std::atomic<int> rings{0};
+    Pipeline pipeline(synthetic_config(mode), nullptr, [&rings] { rings.fetch_add(1); });
+    const auto rung_at_least = [&](int n) {
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+      while (rings.load() < n && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+      return rings.load() >= n;
+    };
+    constexpr int kScans = 4;
+    ScanInput input;
+    ScanResult result;
+    for (int k = 0; k < kScans; ++k) {
+      EXPECT_FALSE(pipeline.result_waiting());
+      const double t = 0.1 * k;
+      test::RenderedScan rendered = test::render(scene, test::drive_pose(t, kSpeed, kYawRate), t, test::Sensor{},
+                                                 static_cast<std::uint64_t>(k));
+      input.scan = std::move(rendered.scan);
+      input.labels = std::move(rendered.without_motion);
+      input.label_kind = preprocess::LabelKind::kWithoutMotion;
+      ASSERT_TRUE(pipeline.push(input));
+      ASSERT_TRUE(rung_at_least(k + 1)) << "no ring for scan " << k;
+      EXPECT_EQ(rings.load(), k + 1);  // one per result
+      EXPECT_TRUE(pipeline.result_waiting());
+      ASSERT_TRUE(pipeline.try_pop(result));
+      EXPECT_EQ(result.index, static_cast<std::uint64_t>(k));
+    }
+    EXPECT_FALSE(pipeline.result_waiting());
+    pipeline.finish();
+    ASSERT_TRUE(rung_at_least(kScans + 1));
+    EXPECT_TRUE(pipeline.result_waiting());  // the end: a waiting consumer must look
+    EXPECT_FALSE(pipeline.pop(result));
+    pipeline.join();
+    EXPECT_EQ(rings.load(), kScans + 1);
   }
 }
 
