@@ -275,8 +275,6 @@ void Pipeline::compose(const mapping::MappingInput& scan, bool mapping_dropped, 
                                   config_.mapping_enabled, mapping_dropped);
 }
 
-// Real time: hands the scan to mapping without waiting (drop-oldest: never refused); true when
-// that dropped a scan mapping had not taken yet.
 void Pipeline::deliver(ScanResult& result) {
   if (config_.mode == PipelineMode::kLockstep) {
     results_.push_wait(result);
@@ -292,6 +290,8 @@ void Pipeline::end_results() {
   if (result_ready_) result_ready_();
 }
 
+// Real time: hands the scan to mapping without waiting (drop-oldest: never refused); true when
+// that dropped a scan mapping had not taken yet.
 bool Pipeline::hand_over_dropping(mapping::MappingInput& scan) {
   to_mapping_.try_push(scan);
   const ring::RingCounters counters = to_mapping_.counters();
