@@ -99,6 +99,8 @@ class Channel {
 
   ring::RingCounters counters() const { return ring_.counters(); }
   std::size_t size_approx() const { return ring_.size_approx(); }
+  /// close() was called (items may still be queued).
+  bool closed() const { return closed_.load(std::memory_order_acquire); }
 
  private:
   static void exchange(Swapped<T>& carrier, T& item) noexcept {

@@ -286,7 +286,6 @@ void Pipeline::deliver(ScanResult& result) {
 
 void Pipeline::end_results() {
   results_.close();
-  results_ended_.store(true, std::memory_order_release);
   if (result_ready_) result_ready_();
 }
 

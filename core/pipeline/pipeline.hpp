@@ -148,7 +148,7 @@ class Pipeline {
   /// odometry thread waits while the result queue is full, so pop results after each push.
   bool try_pop(ScanResult& out);
   /// Any thread: a result is queued (try_pop() will find it), or the results have ended.
-  bool result_waiting() const { return results_.size_approx() > 0 || results_ended_.load(std::memory_order_acquire); }
+  bool result_waiting() const { return results_.size_approx() > 0 || results_.closed(); }
   /// Waits for the next result; false once finish() was called and every result was delivered.
   bool pop(ScanResult& out);
   /// Mapping's per-scan report, a second queue that never makes mapping wait: when the
@@ -210,7 +210,6 @@ class Pipeline {
   std::atomic<double> odometry_cpu_s_{0.0};
   std::atomic<double> mapping_cpu_s_{0.0};
   std::atomic<bool> finished_{false};
-  std::atomic<bool> results_ended_{false};
   std::atomic<bool> stopping_{false};
   std::atomic<std::uint64_t> stop_discarded_{0};
   std::atomic<std::uint64_t> stop_discarded_mapping_{0};
