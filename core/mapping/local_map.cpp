@@ -83,8 +83,9 @@ bool LocalMap::nearest5(map::FeatureKind kind, semantic::LabelGroup group, const
   std::array<std::uint32_t, kFitPoints> indices{};
   std::array<float, kFitPoints> squared_m2{};
   const float q[3] = {query.x(), query.y(), query.z()};
-  if (trees_[k][g].nearest_k(q, kFitPoints, indices.data(), squared_m2.data()) != kFitPoints) return false;
-  if (!(squared_m2[kFitPoints - 1] < max_fifth_squared_m2)) return false;
+  if (trees_[k][g].nearest_k(q, kFitPoints, indices.data(), squared_m2.data(), max_fifth_squared_m2) != kFitPoints) {
+    return false;
+  }
   for (std::size_t i = 0; i < kFitPoints; ++i) {
     const map::MapPoint& p = points_[k][g][indices[i]];
     points[i] = Eigen::Vector3d(p.x_m, p.y_m, p.z_m);

@@ -32,15 +32,15 @@ Eigen::Vector3d FeatureIndex::position(std::uint32_t index) const {
 }
 
 bool FeatureIndex::nearest(const Eigen::Vector3f& query, float gate_m2, Candidates& candidates) const {
-  candidates.count = all_.nearest_k(query.data(), kCandidates, candidates.index, candidates.squared_distance_m2);
-  candidates.complete = candidates.count == points_.size();
-  return candidates.count > 0 && candidates.squared_distance_m2[0] < gate_m2;
+  candidates.count =
+      all_.nearest_k(query.data(), kCandidates, candidates.index, candidates.squared_distance_m2, gate_m2);
+  candidates.complete = candidates.count < kCandidates || candidates.count == points_.size();
+  return candidates.count > 0;
 }
 
 bool FeatureIndex::pick(const Candidates& candidates, std::size_t ring, bool same_ring, const SearchGates& gates,
                         Hit& hit) const {
-  for (std::size_t k = 1; k < candidates.count; ++k) {
-    if (candidates.squared_distance_m2[k] >= gates.max_squared_distance_m2) return false;
+  for (std::size_t k = 1; k < candidates.count; ++k) {  // all within the gate
     const auto r = static_cast<std::ptrdiff_t>(points_[candidates.index[k]].ring);
     const auto offset = std::abs(r - static_cast<std::ptrdiff_t>(ring));
     if (same_ring ? offset == 0 : (offset != 0 && offset <= gates.nearby_rings)) {
@@ -56,7 +56,7 @@ void FeatureIndex::nearest_in_ring(const Eigen::Vector3f& query, std::size_t rin
   if (ring + 1 >= ring_begin_.size()) return;
   std::uint32_t index[2];
   float squared[2];
-  const std::size_t n = ring_tree(ring).nearest_k(query.data(), 2, index, squared);
+  const std::size_t n = ring_tree(ring).nearest_k(query.data(), 2, index, squared, best.squared_distance_m2);
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t global = ring_begin_[ring] + index[k];
     if (global == exclude) continue;
@@ -78,14 +78,14 @@ void FeatureIndex::nearest_on_other_rings(const Eigen::Vector3f& query, std::siz
   }
 }
 
-// A category missing from the k nearest is either absent within the gate (all points seen,
-// or the k-th is beyond the gate) or farther than the k-th: only then is it searched per ring.
+// A category missing from the k nearest within the gate is either absent within it (fewer than
+// k are that close, or the index has only k points) or farther than the k-th: only then is it
+// searched per ring.
 bool FeatureIndex::neighbourhood(const Eigen::Vector3f& query, const SearchGates& gates, Neighbourhood& near) const {
   if (!nearest(query, gates.max_squared_distance_m2, near.candidates)) return false;
   near.first = near.candidates.index[0];
   near.ring = points_[near.first].ring;
-  near.settled = near.candidates.complete ||
-                 near.candidates.squared_distance_m2[near.candidates.count - 1] >= gates.max_squared_distance_m2;
+  near.settled = near.candidates.complete;
   return true;
 }
 

@@ -50,9 +50,9 @@ class FeatureIndex {
     std::uint32_t index[kCandidates];
     float squared_distance_m2[kCandidates];
     std::size_t count = 0;
-    bool complete = false;  // every point of the index is among them
+    bool complete = false;  // every point of the index within the gate is among them
   };
-  /// The k nearest points; false when even the nearest is beyond the gate.
+  /// The k nearest points within the gate; false when there is none.
   bool nearest(const Eigen::Vector3f& query, float gate_m2, Candidates& candidates) const;
   struct Neighbourhood {
     Candidates candidates;

@@ -3,6 +3,7 @@
 // LidarPoint). Single-threaded build and search: results depend only on the input order.
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <utility>
@@ -27,12 +28,17 @@ class KdTree {
   }
   std::size_t size() const { return adaptor_->points.size(); }
 
-  /// The k nearest points, nearest first; returns how many were found (< k if the tree is
-  /// smaller). `indices` and `squared_distances_m2` hold at least k entries.
-  std::size_t nearest_k(const float query[3], std::size_t k, std::uint32_t* indices, float* squared_distances_m2) const {
-    if (size() == 0) return 0;
+  /// The k nearest points closer than sqrt(below_m2), nearest first; returns how many were
+  /// found (< k if fewer are that close). `indices` and `squared_distances_m2` hold at least k
+  /// entries. The points found are those an unbounded search finds first, in the same order:
+  /// the bound only spares the search the branches beyond it, which a caller that gates its
+  /// matches would visit only to reject what they hold.
+  std::size_t nearest_k(const float query[3], std::size_t k, std::uint32_t* indices, float* squared_distances_m2,
+                        float below_m2 = std::numeric_limits<float>::max()) const {
+    if (size() == 0 || k == 0) return 0;
     nanoflann::KNNResultSet<float, std::uint32_t> result(k);
     result.init(indices, squared_distances_m2);
+    squared_distances_m2[k - 1] = below_m2;  // the result set's worst distance until it holds k
     index_->findNeighbors(result, query, nanoflann::SearchParams());
     return result.size();
   }
