@@ -59,6 +59,18 @@ pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(embree 3.13 REQUIRED)
 
+# The executables allocate with jemalloc (Debian's libjemalloc2): every solve builds a Ceres
+# problem of thousands of small blocks and frees it, and glibc's malloc spent about 5 % of a
+# run's CPU in that churn (BENCHMARK.md, ## Pipeline). Not in the sanitizer builds, which
+# bring their own allocator. OFF links glibc's malloc.
+option(SALOAM_JEMALLOC "Link the executables with jemalloc" ON)
+if(CMAKE_BUILD_TYPE MATCHES "^(Asan|Tsan)$")
+  set(SALOAM_JEMALLOC OFF)
+endif()
+if(SALOAM_JEMALLOC)
+  find_library(SALOAM_JEMALLOC_LIBRARY jemalloc REQUIRED)
+endif()
+
 # The one place compiler options are set: every target of the project calls this.
 function(saloam_target_options target)
   target_compile_options(${target} PRIVATE
@@ -88,12 +100,22 @@ function(saloam_add_library name)
   endif()
 endfunction()
 
+# The allocator of an executable that runs the pipeline (SALOAM_JEMALLOC above);
+# SALOAM_JEMALLOC=1 in its sources when it is jemalloc.
+function(saloam_link_allocator target)
+  if(SALOAM_JEMALLOC)
+    target_link_libraries(${target} PRIVATE ${SALOAM_JEMALLOC_LIBRARY})
+    target_compile_definitions(${target} PRIVATE SALOAM_JEMALLOC=1)
+  endif()
+endfunction()
+
 # A `saloam-*` tool (or the daemon) in build/bin/.
 function(saloam_add_executable name)
   cmake_parse_arguments(E "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${E_SOURCES})
   target_link_libraries(${name} PRIVATE ${E_DEPS})
   saloam_target_options(${name})
+  saloam_link_allocator(${name})
   install(TARGETS ${name} RUNTIME DESTINATION bin)
 endfunction()
 

@@ -47,6 +47,7 @@ function(saloam_add_benchmark name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   target_link_libraries(${name} PRIVATE ${B_LIBS} saloam_test_support benchmark::benchmark)
   saloam_target_options(${name})
+  saloam_link_allocator(${name})  # as the executables whose stages it times
 endfunction()
 
 # support/ (saloam_test_support) is added with the others; it defines no tests.

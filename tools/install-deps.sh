@@ -9,7 +9,7 @@ packages=(
   # libraries
   libeigen3-dev libceres-dev libspdlog-dev libfmt-dev libpcap-dev libyaml-cpp-dev
   libnanoflann-dev libtinyxml2-dev libcli11-dev nlohmann-json3-dev libsystemd-dev
-  libcairo2-dev libembree-dev zlib1g-dev
+  libcairo2-dev libembree-dev zlib1g-dev libjemalloc-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # tools the tests run: numpy for the evaluator's reference, an independent DBC decoder,

@@ -9,7 +9,6 @@
 #include <memory>
 #include <optional>
 
-#include <malloc.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -251,11 +250,18 @@ int run_all(const Options& given) {
 
 }  // namespace
 
+#ifndef SALOAM_JEMALLOC
+#include <malloc.h>
+#endif
+
 int main(int argc, char** argv) {
-  // Per-scan buffers (decoded scans, labels: megabytes each) from mmap, always: glibc otherwise
-  // raises its mmap threshold after the first free and serves them from a heap that fragments,
-  // which shows up as slow RSS growth over a long run (the RSS figure is part of the summary).
+#ifndef SALOAM_JEMALLOC
+  // With glibc's malloc (SALOAM_JEMALLOC=OFF), per-scan buffers (decoded scans, labels:
+  // megabytes each) from mmap, always: glibc otherwise raises its mmap threshold after the
+  // first free and serves them from a heap that fragments, which shows up as slow RSS growth
+  // over a long run (the RSS figure is part of the summary).
   mallopt(M_MMAP_THRESHOLD, 1 << 20);
+#endif
   CLI::App app{"Runs the whole S-ALOAM pipeline offline (as fast as it goes) on a KITTI sequence or a Velodyne "
                "capture, and writes the trajectories (TUM; KITTI camera frame with a calib.txt), per-scan timings "
                "(timings.csv), the map (map.pcd / map.ply) and a summary (summary.json).",
