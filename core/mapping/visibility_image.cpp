@@ -20,12 +20,6 @@ void VisibilityImage::clear() {
   ring_row_.clear();
 }
 
-int VisibilityImage::column_of(float x, float y) const {
-  const float azimuth = fast_atan2(y, x) + std::numbers::pi_v<float>;  // [0, 2 pi]
-  const int column = static_cast<int>(azimuth * columns_per_rad_);
-  return std::clamp(column, 0, columns_ - 1);
-}
-
 int VisibilityImage::row_of(float elevation_rad) const {
   const auto& e = ring_elevation_rad_;
   if (e.empty()) return -1;
@@ -61,28 +55,44 @@ void VisibilityImage::build(const Scan& scan, std::span<const std::uint32_t> lab
   const float max2 = config.max_range_m * config.max_range_m;
   const std::uint32_t stride = std::max<std::uint32_t>(1, config.elevation_sample_stride);
   // Every return's azimuth column first, in a loop of its own (no dependent stores and table
-  // updates between the atan2s: 3.5 -> 3.0 ms a scan), then the binning.
-  point_column_.resize(scan.points.size());
-  for (std::size_t i = 0; i < scan.points.size(); ++i) point_column_[i] = column_of(scan.points[i].x_m, scan.points[i].y_m);
-  for (std::size_t i = 0; i < scan.points.size(); ++i) {
-    const LidarPoint& p = scan.points[i];
+  // updates between the atan2s: 3.5 -> 3.0 ms a scan), then the binning. Both read and write
+  // through local pointers: the compiler cannot tell the vectors' storage from the vectors, and
+  // would reload every data pointer after each store.
+  const std::size_t n = scan.points.size();
+  const LidarPoint* const points = scan.points.data();
+  point_column_.resize(n);
+  int* const point_column = point_column_.data();
+  for (std::size_t i = 0; i < n; ++i) point_column[i] = column_of(points[i].x_m, points[i].y_m);
+  Pixel* const pixels = pixels_.data();
+  double* const column_time_sum = column_time_sum_.data();
+  std::uint32_t* const column_count = column_count_.data();
+  double* const ring_elevation_sum = ring_elevation_sum_.data();
+  std::uint32_t* const ring_samples = ring_samples_.data();
+  const std::size_t columns = static_cast<std::size_t>(columns_);
+  std::size_t returns = 0;
+  std::size_t next_sample = 0;  // every stride-th return, counted over all of them
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool sample = i == next_sample;
+    if (sample) next_sample += stride;
+    const LidarPoint& p = points[i];
     const float r2 = p.x_m * p.x_m + p.y_m * p.y_m + p.z_m * p.z_m;
     if (!(r2 >= min2 && r2 <= max2)) continue;  // also drops NaN
-    const int column = point_column_[i];
-    Pixel& px = pixels_[static_cast<std::size_t>(p.ring) * columns_ + column];
+    const int column = point_column[i];
+    Pixel& px = pixels[static_cast<std::size_t>(p.ring) * columns + static_cast<std::size_t>(column)];
     const float range = std::sqrt(r2);
     if (range < px.range_m) {
       px.range_m = range;
       px.group = has_labels_ ? semantic::label_group(semantic::semantic_id(labels[i])) : semantic::LabelGroup::kInvalid;
     }
-    column_time_sum_[column] += per_ns > 0.0F ? std::min(static_cast<float>(p.time_offset_ns) * per_ns, 1.0F) : 1.0F;
-    ++column_count_[column];
-    if (i % stride == 0) {
-      ring_elevation_sum_[p.ring] += fast_atan2(p.z_m, std::sqrt(p.x_m * p.x_m + p.y_m * p.y_m));
-      ++ring_samples_[p.ring];
+    column_time_sum[column] += per_ns > 0.0F ? std::min(static_cast<float>(p.time_offset_ns) * per_ns, 1.0F) : 1.0F;
+    ++column_count[column];
+    if (sample) {
+      ring_elevation_sum[p.ring] += fast_atan2(p.z_m, std::sqrt(p.x_m * p.x_m + p.y_m * p.y_m));
+      ++ring_samples[p.ring];
     }
-    ++returns_;
+    ++returns;
   }
+  returns_ = returns;
 
   std::vector<std::pair<float, int>> rings;
   for (int r = 0; r < rows_; ++r) {

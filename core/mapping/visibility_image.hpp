@@ -9,13 +9,16 @@
 // column with the sweep motion (A-LOAM's interpolation), so a distorted scan is handled without
 // deskewing every return.
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <span>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "core/range_image/fast_atan2.hpp"
 #include "core/scan/scan.hpp"
 #include "core/semantic/semantic_class.hpp"
 
@@ -65,7 +68,12 @@ class VisibilityImage {
     float range_m = std::numeric_limits<float>::infinity();
     semantic::LabelGroup group = semantic::LabelGroup::kInvalid;
   };
-  int column_of(float x, float y) const;
+  // Inline: the build calls it for every return of the scan.
+  int column_of(float x, float y) const {
+    const float azimuth = range_image::fast_atan2(y, x) + std::numbers::pi_v<float>;  // [0, 2 pi]
+    const int column = static_cast<int>(azimuth * columns_per_rad_);
+    return std::clamp(column, 0, columns_ - 1);
+  }
   int row_of(float elevation_rad) const;
   const Pixel& pixel(int row, int column) const { return pixels_[static_cast<std::size_t>(row) * columns_ + column]; }
 
