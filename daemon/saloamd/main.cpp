@@ -21,6 +21,18 @@
 #include "daemon/logging/logger.hpp"
 #include "daemon/settings/daemon_config.hpp"
 
+#ifdef SALOAM_JEMALLOC
+// jemalloc's options, read at its start: freed pages are kept for reuse, never handed back to
+// the kernel (by default jemalloc returns them after 10 s). saloamd locks its memory
+// (memory_lock.hpp), and the kernel refuses to drop a locked page (madvise: EINVAL): each
+// attempt was a wasted system call on the thread that freed, odometry's, mapping's or the
+// labeller's, about 35 a second in a replay at --rate max (strace). Without the lock the pages
+// stay too: a steady pipeline needs the same memory from scan to scan.
+extern "C" {
+const char* malloc_conf = "dirty_decay_ms:-1,muzzy_decay_ms:-1";  // name and type: jemalloc's
+}
+#endif
+
 namespace {
 
 using namespace saloam;
