@@ -10,6 +10,9 @@
 #include <optional>
 
 #include <unistd.h>
+#ifndef SALOAM_JEMALLOC
+#include <malloc.h>  // mallopt
+#endif
 
 #include <fmt/format.h>
 
@@ -249,10 +252,6 @@ int run_all(const Options& given) {
 }
 
 }  // namespace
-
-#ifndef SALOAM_JEMALLOC
-#include <malloc.h>
-#endif
 
 int main(int argc, char** argv) {
 #ifndef SALOAM_JEMALLOC
