@@ -46,19 +46,25 @@ void VoxelFilter::run(std::span<const preprocess::LabelledPoint> points, std::sp
                       const GroupVoxels& voxel_m, bool by_group, std::vector<preprocess::LabelledPoint>& out) {
   GroupVoxels inverse{};
   for (std::size_t g = 0; g < inverse.size(); ++g) inverse[g] = 1.0F / voxel_m[g];
+  // The open run's sums stay in registers until it ends (in the vector, each point's additions
+  // waited for the last point's stores to be read back).
   runs_.clear();
+  Run open;
   for (std::size_t i = 0; i < selected.size(); ++i) {
     const auto& p = points[selected[i]];
     const auto group = static_cast<std::size_t>(by_group ? p.group : semantic::LabelGroup::kInvalid);
     const std::uint64_t key = voxel_key(p, group, inverse[group]);
-    if (runs_.empty() || runs_.back().key != key) runs_.push_back({key, static_cast<std::uint32_t>(i), 0});
-    Run& run = runs_.back();
-    ++run.count;
-    run.x += p.x_m;
-    run.y += p.y_m;
-    run.z += p.z_m;
-    run.s += p.sweep_fraction;
+    if (i == 0 || open.key != key) {
+      if (i > 0) runs_.push_back(open);
+      open = Run{key, static_cast<std::uint32_t>(i), 0};
+    }
+    ++open.count;
+    open.x += p.x_m;
+    open.y += p.y_m;
+    open.z += p.z_m;
+    open.s += p.sweep_fraction;
   }
+  if (!selected.empty()) runs_.push_back(open);
   sort_runs();
   for (std::size_t begin = 0; begin < sorted_.size();) {
     Run total = runs_[sorted_[begin]];
