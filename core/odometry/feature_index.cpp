@@ -31,6 +31,9 @@ Eigen::Vector3d FeatureIndex::position(std::uint32_t index) const {
   return {p.x_m, p.y_m, p.z_m};
 }
 
+// A category missing from the k nearest within the gate is either absent within it (fewer than
+// k are that close, or the index has only k points: complete) or farther than the k-th: only
+// then is it searched per ring.
 bool FeatureIndex::nearest(const Eigen::Vector3f& query, float gate_m2, Candidates& candidates) const {
   candidates.count =
       all_.nearest_k(query.data(), kCandidates, candidates.index, candidates.squared_distance_m2, gate_m2);
@@ -78,14 +81,10 @@ void FeatureIndex::nearest_on_other_rings(const Eigen::Vector3f& query, std::siz
   }
 }
 
-// A category missing from the k nearest within the gate is either absent within it (fewer than
-// k are that close, or the index has only k points) or farther than the k-th: only then is it
-// searched per ring.
 bool FeatureIndex::neighbourhood(const Eigen::Vector3f& query, const SearchGates& gates, Neighbourhood& near) const {
   if (!nearest(query, gates.max_squared_distance_m2, near.candidates)) return false;
   near.first = near.candidates.index[0];
   near.ring = points_[near.first].ring;
-  near.settled = near.candidates.complete;
   return true;
 }
 
@@ -93,7 +92,7 @@ bool FeatureIndex::on_same_ring(const Eigen::Vector3f& query, const SearchGates&
                                 Hit& hit) const {
   hit = {0, gates.max_squared_distance_m2};
   bool found = pick(near.candidates, near.ring, true, gates, hit);
-  if (!found && !near.settled) nearest_in_ring(query, near.ring, near.first, hit, found);
+  if (!found && !near.candidates.complete) nearest_in_ring(query, near.ring, near.first, hit, found);
   return found;
 }
 
@@ -101,7 +100,7 @@ bool FeatureIndex::on_other_ring(const Eigen::Vector3f& query, const SearchGates
                                  Hit& hit) const {
   hit = {0, gates.max_squared_distance_m2};
   bool found = pick(near.candidates, near.ring, false, gates, hit);
-  if (!found && !near.settled) nearest_on_other_rings(query, near.ring, gates, hit, found);
+  if (!found && !near.candidates.complete) nearest_on_other_rings(query, near.ring, gates, hit, found);
   return found;
 }
 

@@ -50,7 +50,9 @@ class FeatureIndex {
     std::uint32_t index[kCandidates];
     float squared_distance_m2[kCandidates];
     std::size_t count = 0;
-    bool complete = false;  // every point of the index within the gate is among them
+    // Every point of the index within the gate is among them: a category (same ring, other
+    // ring) missing from them is absent, and needs no per-ring search.
+    bool complete = false;
   };
   /// The k nearest points within the gate; false when there is none.
   bool nearest(const Eigen::Vector3f& query, float gate_m2, Candidates& candidates) const;
@@ -58,7 +60,6 @@ class FeatureIndex {
     Candidates candidates;
     std::uint32_t first = 0;  // the nearest point
     std::size_t ring = 0;     // its ring
-    bool settled = false;     // a category missing from the candidates is absent
   };
   bool neighbourhood(const Eigen::Vector3f& query, const SearchGates& gates, Neighbourhood& near) const;
   /// The nearest point on the nearest point's ring (itself excluded) / on another nearby ring.
