@@ -1,7 +1,9 @@
 #include "core/labeller/ground_classes.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <limits>
 
 #include "core/semantic/semantic_class.hpp"
 
@@ -45,28 +47,45 @@ int window(const std::vector<std::int32_t>& t, int columns, int r0, int r1, int 
 }  // namespace
 
 // Along each ring, the ground height span within curb_radius_m of arc length around every
-// return: sliding-window minimum and maximum (monotonic deques), linear in the returns. The
-// ring's arc lengths and heights are gathered first, so that the windows read two sequential
-// arrays; the deques are plain arrays with their ends in locals.
-void GroundClassifier::find_curbs(const range_image::RangeImage& image, std::span<const std::uint8_t> ground) {
+// return. The ring's arc lengths and heights are gathered first; two pointers give each
+// return's window, and sparse tables (the maximum and the minimum of every run of 2^l returns)
+// give the window's span from two entries each. These are the sliding window's extremes (a
+// monotonic deque gave the same), without its data-dependent loops, whose mispredicted exits
+// made it the helper's largest cost.
+//
+// Rings are independent: with a helper, the rows in two halves of the ground returns.
+void GroundClassifier::find_curbs(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
+                                  parallel::HelperThread* helper) {
   curb_.assign(image.point_count(), 0);
+  const int rows = image.rows();
+  const int split = helper != nullptr ? image.split_row([&](std::uint32_t i) { return ground[i] != 0 ? 1 : 0; }) : rows;
+  parallel::fork_join(
+      helper, [&] { find_curbs_in_rows(image, ground, 0, split, curb_scratch_[0]); },
+      [&] { find_curbs_in_rows(image, ground, split, rows, curb_scratch_[1]); });
+}
+
+void GroundClassifier::find_curbs_in_rows(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
+                                          int row_begin, int row_end, CurbScratch& scratch) {
   std::uint8_t* const curb = curb_.data();
   const auto order = image.order();
   const float radius = config_.curb_radius_m;
   const float curb_min = config_.curb_min_m;
-  for (int r = 0; r < image.rows(); ++r) {
+  std::vector<std::vector<float>>& z_max = scratch.z_max;
+  std::vector<std::vector<float>>& z_min = scratch.z_min;
+  for (int r = row_begin; r < row_end; ++r) {
     const std::uint32_t begin = image.row_begin(r), end = image.row_end(r);
     const std::size_t most = end - begin;
-    if (ring_ground_.size() < most) {
-      ring_ground_.resize(most);
-      arc_.resize(most);
-      ring_z_.resize(most);
-      low_.resize(most);
-      high_.resize(most);
+    if (scratch.index.size() < most) {
+      scratch.index.resize(most);
+      scratch.arc.resize(most + 1);
+      scratch.first.resize(most);
+      scratch.last.resize(most);
     }
-    std::uint32_t* const index = ring_ground_.data();
-    float* const arc = arc_.data();
-    float* const z = ring_z_.data();
+    std::uint32_t* const index = scratch.index.data();
+    float* const arc = scratch.arc.data();
+    if (z_max.empty()) z_max.emplace_back();
+    if (z_max[0].size() < most) z_max[0].resize(most);
+    float* z = z_max[0].data();  // level 0 of both tables: the heights themselves
     std::size_t m = 0;
     float s = 0.0F, last_x = 0.0F, last_y = 0.0F;
     for (std::uint32_t k = begin; k < end; ++k) {
@@ -84,24 +103,59 @@ void GroundClassifier::find_curbs(const range_image::RangeImage& image, std::spa
       z[m] = image.z(i);
       ++m;
     }
-    std::uint32_t* const low = low_.data();
-    std::uint32_t* const high = high_.data();
-    std::size_t next = 0;  // next return to enter the window
-    std::size_t lo_head = 0, lo_tail = 0, hi_head = 0, hi_tail = 0;
+    if (m == 0) continue;
+    // Window of return k: the returns q with arc[k] - radius <= arc[q] <= arc[k] + radius.
+    std::uint32_t* const first = scratch.first.data();
+    std::uint32_t* const last = scratch.last.data();
+    // The ends move a return or two per step: two conditional increments each, which compile
+    // to no branch, and a loop only for the rare longer moves. arc[m] is a sentinel beyond any
+    // reach (lo never passes k, whose arc is always in its own window).
+    arc[m] = std::numeric_limits<float>::infinity();
+    std::size_t lo = 0, hi = 0, longest = 1;
     for (std::size_t k = 0; k < m; ++k) {
-      const float reach = arc[k] + radius;
-      while (next < m && arc[next] <= reach) {
-        const float zn = z[next];
-        while (lo_tail > lo_head && z[low[lo_tail - 1]] >= zn) --lo_tail;
-        low[lo_tail++] = static_cast<std::uint32_t>(next);
-        while (hi_tail > hi_head && z[high[hi_tail - 1]] <= zn) --hi_tail;
-        high[hi_tail++] = static_cast<std::uint32_t>(next);
-        ++next;
+      const float behind = arc[k] - radius, reach = arc[k] + radius;
+      lo += arc[lo] < behind ? 1 : 0;
+      lo += arc[lo] < behind ? 1 : 0;
+      while (arc[lo] < behind) ++lo;
+      hi += arc[hi + 1] <= reach ? 1 : 0;
+      hi += arc[hi + 1] <= reach ? 1 : 0;
+      while (arc[hi + 1] <= reach) ++hi;
+      first[k] = static_cast<std::uint32_t>(lo);
+      last[k] = static_cast<std::uint32_t>(hi);
+      longest = std::max(longest, hi - lo + 1);
+    }
+    // Level l holds the extremes of the 2^l returns from q on, for q + 2^l <= m.
+    int levels = 1;
+    while ((std::size_t{1} << levels) <= longest) ++levels;
+    if (z_max.size() < static_cast<std::size_t>(levels)) z_max.resize(static_cast<std::size_t>(levels));
+    if (z_min.size() < static_cast<std::size_t>(levels)) z_min.resize(static_cast<std::size_t>(levels));
+    z = z_max[0].data();  // (moved with the outer vector, the same storage; read again all the same)
+    for (int l = 1; l < levels; ++l) {
+      const std::size_t half = std::size_t{1} << (l - 1);
+      const std::size_t count = m + 1 - 2 * half;
+      std::vector<float>& max_l = z_max[static_cast<std::size_t>(l)];
+      std::vector<float>& min_l = z_min[static_cast<std::size_t>(l)];
+      if (max_l.size() < most) max_l.resize(most);
+      if (min_l.size() < most) min_l.resize(most);
+      const float* const max_below = z_max[static_cast<std::size_t>(l - 1)].data();
+      const float* const min_below = l == 1 ? z : z_min[static_cast<std::size_t>(l - 1)].data();
+      float* const max_out = max_l.data();
+      float* const min_out = min_l.data();
+      for (std::size_t q = 0; q < count; ++q) {
+        max_out[q] = std::max(max_below[q], max_below[q + half]);
+        min_out[q] = std::min(min_below[q], min_below[q + half]);
       }
-      const float behind = arc[k] - radius;
-      while (arc[low[lo_head]] < behind) ++lo_head;
-      while (arc[high[hi_head]] < behind) ++hi_head;
-      curb[index[k]] = z[high[hi_head]] - z[low[lo_head]] > curb_min ? 1 : 0;
+    }
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::uint32_t a = first[k], b = last[k];
+      const std::uint32_t length = b - a + 1;
+      const int l = std::bit_width(length) - 1;
+      const std::uint32_t other = b + 1 - (std::uint32_t{1} << l);
+      const float* const max_l = z_max[static_cast<std::size_t>(l)].data();
+      const float* const min_l = l == 0 ? z : z_min[static_cast<std::size_t>(l)].data();
+      const float top = std::max(max_l[a], max_l[other]);
+      const float bottom = std::min(min_l[a], min_l[other]);
+      curb[index[k]] = top - bottom > curb_min ? 1 : 0;
     }
   }
 }

@@ -8,10 +8,12 @@
 //   ground within a few decimetres of them spans a curb's height. Growth never enters them.
 // - Smooth ground that the road does not reach is sidewalk.
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
 
+#include "core/parallel/helper_thread.hpp"
 #include "core/range_image/range_image.hpp"
 
 namespace saloam::labeller {
@@ -36,15 +38,27 @@ struct GroundClassConfig {
 class GroundClassifier {
  public:
   explicit GroundClassifier(const GroundClassConfig& config = {}) : config_(config) {}
-  /// The curb returns among the ground (they need no roughness, so a caller may find them
-  /// while it computes that); first, then classify() with the same image and ground.
-  void find_curbs(const range_image::RangeImage& image, std::span<const std::uint8_t> ground);
+  /// The curb returns among the ground, in two halves of the rows with a `helper`; first,
+  /// then classify() with the same image and ground.
+  void find_curbs(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
+                  parallel::HelperThread* helper = nullptr);
+  /// Per point of the last find_curbs(): 1 for a curb return.
+  std::span<const std::uint8_t> curbs() const { return curb_; }
   /// ground_class[i] for points with ground[i] != 0 (others untouched); rough[i] marks ground
   /// returns whose ring roughness is that of foliage.
   void classify(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
                 std::span<const std::uint8_t> rough, std::vector<std::uint16_t>& ground_class);
 
  private:
+  /// One thread's part of find_curbs(): the working arrays of one ring at a time.
+  struct CurbScratch {
+    std::vector<std::uint32_t> index;         ///< the ring's ground returns, in ring order
+    std::vector<float> arc;                   ///< their arc length along the ring (and a sentinel)
+    std::vector<std::uint32_t> first, last;   ///< each one's window (into index)
+    std::vector<std::vector<float>> z_max, z_min;  ///< sparse tables of z (z_max[0]: z itself)
+  };
+  void find_curbs_in_rows(const range_image::RangeImage& image, std::span<const std::uint8_t> ground, int row_begin,
+                          int row_end, CurbScratch& scratch);
   void grow_road(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
                  std::span<const std::uint8_t> terrain);
 
@@ -56,10 +70,7 @@ class GroundClassifier {
   std::vector<float> level_;  ///< carried road height of road returns
   std::vector<std::uint8_t> terrain_;
   std::vector<std::uint32_t> queue_;
-  std::vector<std::uint32_t> ring_ground_;
-  std::vector<float> arc_;                  ///< arc length along the ring of ring_ground_
-  std::vector<float> ring_z_;               ///< z of ring_ground_, in ring order (read in the windows' loops)
-  std::vector<std::uint32_t> low_, high_;   ///< sliding-window deques (indices into ring_ground_)
+  std::array<CurbScratch, 2> curb_scratch_;  ///< the lower rows', the upper rows'
   std::vector<std::int32_t> ground_sat_, rough_sat_;  ///< summed-area tables, (rows+1) x (columns+1)
 };
 

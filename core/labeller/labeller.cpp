@@ -27,11 +27,23 @@ RuleBasedLabeller::RuleBasedLabeller(const LabellerConfig& config)
       poles_(config.poles),
       ground_classifier_(config.ground_classes) {}
 
+// Each point's test reads the ground and the coordinates of its window and writes its own
+// flag: in two halves of the rows, split where half of the returns that are not ground lie
+// below (the upper rows see most of the objects).
 void RuleBasedLabeller::mark_outliers() {
-  const OutlierConfig& c = config_.outliers;
   const std::size_t n = image_.point_count();
   outlier_.assign(n, 0);
-  for (std::uint32_t i : image_.order()) {
+  const std::span<const std::uint8_t> ground = ground_result_.ground;
+  const int split = image_.split_row([&](std::uint32_t i) { return ground[i] == 0 ? 1 : 0; });
+  parallel::fork_join(
+      helper_.get(), [&] { mark_outliers_in_rows(0, split); }, [&] { mark_outliers_in_rows(split, image_.rows()); });
+}
+
+void RuleBasedLabeller::mark_outliers_in_rows(int first_row, int end_row) {
+  const OutlierConfig& c = config_.outliers;
+  const std::span<const std::uint32_t> order = image_.order();
+  for (std::uint32_t q = image_.row_begin(first_row); q < image_.row_begin(end_row); ++q) {
+    const std::uint32_t i = order[q];
     if (ground_result_.ground[i]) continue;
     const float r = image_.range(i);
     if (ground_result_.height_m[i] < -(c.below_ground_m + c.below_ground_per_m * image_.range_xy(i))) {
@@ -154,29 +166,40 @@ void RuleBasedLabeller::release_feet() {
 }
 
 // Roughness of objects and of the ground in one pass, each from its own returns; objects get a
-// texture (smooth, rough), the ground a rough flag (grass, gravel).
+// texture (smooth, rough), the ground a rough flag (grass, gravel). A point's roughness reads
+// its own ring only: in two halves of the rows, split at half of the returns.
 void RuleBasedLabeller::compute_texture() {
-  using namespace semantic;
   const std::size_t n = image_.point_count();
   mask_.assign(n, 0);
   group_.assign(n, 0);
-  for (std::uint32_t i : image_.order()) {
+  roughness_.assign(n, kNoRoughness);
+  texture_.assign(n, kTextureUnknown);
+  ground_rough_.assign(n, 0);
+  const int split = image_.split_row([](std::uint32_t) { return 1; });
+  parallel::fork_join(
+      helper_.get(), [&] { compute_texture_in_rows(0, split); }, [&] { compute_texture_in_rows(split, image_.rows()); });
+}
+
+void RuleBasedLabeller::compute_texture_in_rows(int row_begin, int row_end) {
+  using namespace semantic;
+  const std::span<const std::uint32_t> order = image_.order();
+  const std::uint32_t begin = image_.row_begin(row_begin), end = image_.row_begin(row_end);
+  for (std::uint32_t q = begin; q < end; ++q) {
+    const std::uint32_t i = order[q];
     mask_[i] = !ground_result_.ground[i] && !outlier_[i];
     group_[i] = ground_result_.ground[i] ? 2 : mask_[i];
   }
-  compute_roughness(image_, group_, config_.roughness, roughness_);
-  texture_.assign(n, kTextureUnknown);
-  ground_rough_.assign(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
+  compute_roughness(image_, group_, config_.roughness, row_begin, row_end, roughness_);
+  const TextureConfig& tex = config_.texture;
+  for (std::uint32_t q = begin; q < end; ++q) {
+    const std::uint32_t i = order[q];
     const float r = roughness_[i];
     if (r < 0.0F) continue;
+    const float range = image_.range(i);
     if (group_[i] == 2) {
-      const float rough_min = config_.texture.rough_min_m + config_.texture.rough_min_per_m * image_.range(static_cast<std::uint32_t>(i));
-      ground_rough_[i] = r > rough_min ? 1 : 0;
+      ground_rough_[i] = r > tex.rough_min_m + tex.rough_min_per_m * range ? 1 : 0;
       continue;
     }
-    const TextureConfig& tex = config_.texture;
-    const float range = image_.range(static_cast<std::uint32_t>(i));
     if (r < tex.smooth_max_m + tex.smooth_max_per_m * range) {
       texture_[i] = kSmooth;
     } else if (r > tex.rough_min_m + tex.rough_min_per_m * range) {
@@ -286,12 +309,12 @@ void RuleBasedLabeller::label_grouped(const Scan& scan, std::vector<semantic::La
   release_feet();
   timings_.ground_ms = ms_since(t);
 
-  // The ground's classes (curbs, road, sidewalk) on the helper, in two parts around the
-  // clustering, which takes both threads; the rest here. Each part reads the ground split and
-  // writes results of its own.
-  parallel::fork_join(
-      helper_.get(), [&] { mark_outliers(); compute_texture(); },
-      [&] { ground_classifier_.find_curbs(image_, ground_result_.ground); });
+  // Outliers, texture, curbs and the clustering each take both threads, in halves of the
+  // rows; then the segments' names here while the ground's classes (road, sidewalk, terrain)
+  // are found on the helper. Each part reads the ground split and writes results of its own.
+  mark_outliers();
+  compute_texture();
+  ground_classifier_.find_curbs(image_, ground_result_.ground, helper_.get());
   clustering_.cluster(image_, mask_, clusters_);
   parallel::fork_join(
       helper_.get(), [&] { name_segments(); },

@@ -93,7 +93,7 @@ struct LabellerTimings {
   double group_ms = 0.0;      ///< points grouped by ring, and the labels back to the scan's order
   double range_image_ms = 0.0;
   double ground_ms = 0.0;
-  double segments_ms = 0.0;   ///< outliers, roughness, then segments (clustering, features, rules, poles) || ground classes
+  double segments_ms = 0.0;   ///< outliers, roughness, curbs, clustering, then segments (features, rules, poles) || ground classes
   double classify_ms = 0.0;   ///< label words
   double total_ms() const { return group_ms + range_image_ms + ground_ms + segments_ms + classify_ms; }
 };
@@ -122,8 +122,10 @@ class RuleBasedLabeller {
   /// Labels the image's points, which are the scan's grouped by ring.
   void label_grouped(const Scan& scan, std::vector<semantic::LabelWord>& out);
   void mark_outliers();
+  void mark_outliers_in_rows(int first_row, int end_row);
   void release_feet();
   void compute_texture();
+  void compute_texture_in_rows(int row_begin, int row_end);
   void name_segments();
   void find_vehicles_on_the_road();
 

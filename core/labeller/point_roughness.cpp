@@ -6,16 +6,14 @@
 namespace saloam::labeller {
 
 void compute_roughness(const range_image::RangeImage& image, std::span<const std::uint8_t> group,
-                       const RoughnessConfig& config, std::vector<float>& roughness) {
-  const std::size_t n = image.point_count();
-  std::vector<float>& raw = roughness;  // first the chord distances, then smoothed in place per ring
-  raw.assign(n, kNoRoughness);
+                       const RoughnessConfig& config, int row_begin, int row_end, std::span<float> roughness) {
+  const std::span<float> raw = roughness;  // first the chord distances, then smoothed in place per ring
   const auto order = image.order();
   const float max_chord2 = config.max_chord_m * config.max_chord_m;
   const int columns = image.columns();
   const auto step = static_cast<std::uint32_t>(config.chord_step);
   std::vector<float> ring_values, padded;
-  for (int r = 0; r < image.rows(); ++r) {
+  for (int r = row_begin; r < row_end; ++r) {
     const std::uint32_t begin = image.row_begin(r);
     const std::uint32_t length = image.row_end(r) - begin;
     if (length < 2 * step + 1) continue;

@@ -70,6 +70,23 @@ class RangeImage {
   std::uint32_t row_begin(int r) const { return cell_begin_[static_cast<std::size_t>(r) * columns_]; }
   std::uint32_t row_end(int r) const { return cell_begin_[static_cast<std::size_t>(r + 1) * columns_]; }
 
+  /// The first row of the upper of two halves of the work: the placed points i of the rows
+  /// below it weigh at most half of the total weight(i) (a stage splits its rows there between
+  /// two threads).
+  template <typename Weight>
+  int split_row(Weight&& weight) const {
+    std::size_t total = 0;
+    for (std::uint32_t i : order_) total += weight(i);
+    std::size_t below = 0;
+    for (int r = 0; r < rows_; ++r) {
+      std::size_t in_row = 0;
+      for (std::uint32_t k = row_begin(r); k < row_end(r); ++k) in_row += weight(order_[k]);
+      if (2 * (below + in_row) > total) return r;
+      below += in_row;
+    }
+    return rows_;
+  }
+
   /// Column of a clockwise azimuth in [0, 2 pi).
   int column_of(float azimuth_rad) const;
   /// A column index brought back into [0, columns) (for c within one revolution of it).

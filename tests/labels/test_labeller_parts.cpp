@@ -14,6 +14,7 @@
 #include <set>
 
 #include "core/ground/ground_segmenter.hpp"
+#include "core/labeller/ground_classes.hpp"
 #include "core/labeller/labeller.hpp"
 #include "core/labeller/pole_detector.hpp"
 #include "core/labeller/range_clustering.hpp"
@@ -494,6 +495,69 @@ TEST(Labeller, AVehicleSideOnTheRoadIsAVehicleAWallBehindTheCurbIsNot) {
   street.boxes.push_back({{-40.0F, -9.0F, g}, {40.0F, -4.0F, g + 0.12F}});      // curb and a 5 m sidewalk
   street.boxes.push_back({{-4.0F, -11.45F, g}, {4.0F, -9.0F, g + 3.3F}});      // a shed behind it
   EXPECT_EQ(majority_on(street, 1, rules), semantic::kBuilding);
+}
+
+// A curb return is a ground return whose ring neighbours within curb_radius_m of arc length
+// (along the ground returns of its ring) span more than curb_min_m in height: the sparse
+// tables must give the span a scan of the window gives, on one thread and in halves.
+TEST(GroundClasses, CurbsAreTheHeightSpanOfTheirArcWindow) {
+  std::mt19937 random(11);
+  std::uniform_real_distribution<float> noise(-0.02F, 0.02F), unit(0.0F, 1.0F);
+  Scan scan;
+  for (int ring = 0; ring < 6; ++ring) {
+    const float radius = 4.0F + 3.0F * static_cast<float>(ring);
+    const int returns = 1800 + 37 * ring;
+    float step = 0.0F;
+    for (int k = 0; k < returns; ++k) {
+      if (unit(random) < 0.01F) step = step == 0.0F ? 0.12F : 0.0F;  // curbs up and down
+      const float a = 2.0F * std::numbers::pi_v<float> * (static_cast<float>(k) + 0.5F) / static_cast<float>(returns);
+      scan.points.push_back(point_at(radius * std::cos(a), -radius * std::sin(a), -1.7F + step + noise(random),
+                                     static_cast<std::uint8_t>(ring)));
+    }
+  }
+  RangeImage image;
+  image.build(scan);
+  std::vector<std::uint8_t> ground(image.point_count());
+  for (std::uint8_t& g : ground) g = unit(random) < 0.8F ? 1 : 0;
+
+  const labeller::GroundClassConfig config;
+  std::vector<std::uint8_t> expected(image.point_count(), 0);
+  std::size_t curbs = 0;
+  for (int r = 0; r < image.rows(); ++r) {
+    std::vector<std::uint32_t> ring;
+    std::vector<float> arc;
+    float s = 0.0F;
+    for (std::uint32_t i : image.row_points(r)) {
+      if (!ground[i]) continue;
+      if (!ring.empty()) {
+        const float dx = image.x(i) - image.x(ring.back()), dy = image.y(i) - image.y(ring.back());
+        s = s + std::sqrt(dx * dx + dy * dy);
+      }
+      ring.push_back(i);
+      arc.push_back(s);
+    }
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      float top = -1e30F, bottom = 1e30F;
+      for (std::size_t q = 0; q < ring.size(); ++q) {
+        if (arc[q] < arc[k] - config.curb_radius_m || arc[q] > arc[k] + config.curb_radius_m) continue;
+        top = std::max(top, image.z(ring[q]));
+        bottom = std::min(bottom, image.z(ring[q]));
+      }
+      expected[ring[k]] = top - bottom > config.curb_min_m ? 1 : 0;
+      curbs += expected[ring[k]];
+    }
+  }
+  ASSERT_GT(curbs, 100U);
+  ASSERT_LT(curbs, 5000U);
+
+  parallel::HelperThread helper("test-curbs2");
+  for (parallel::HelperThread* h : {static_cast<parallel::HelperThread*>(nullptr), &helper}) {
+    labeller::GroundClassifier classifier(config);
+    classifier.find_curbs(image, ground, h);
+    const std::span<const std::uint8_t> found = classifier.curbs();
+    ASSERT_EQ(found.size(), expected.size());
+    for (std::size_t i = 0; i < expected.size(); ++i) ASSERT_EQ(found[i], expected[i]) << "point " << i;
+  }
 }
 
 TEST(LabelMetrics, PatchworkProtocolAndIoU) {
