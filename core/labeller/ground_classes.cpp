@@ -53,19 +53,12 @@ int window(const std::vector<std::int32_t>& t, int columns, int r0, int r1, int 
 // monotonic deque gave the same), without its data-dependent loops, whose mispredicted exits
 // made it the helper's largest cost.
 //
-// Rings are independent: with a helper, the rows in two halves of the ground returns.
-void GroundClassifier::find_curbs(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
-                                  parallel::HelperThread* helper) {
-  curb_.assign(image.point_count(), 0);
-  const int rows = image.rows();
-  const int split = helper != nullptr ? image.split_row([&](std::uint32_t i) { return ground[i] != 0 ? 1 : 0; }) : rows;
-  parallel::fork_join(
-      helper, [&] { find_curbs_in_rows(image, ground, 0, split, curb_scratch_[0]); },
-      [&] { find_curbs_in_rows(image, ground, split, rows, curb_scratch_[1]); });
-}
+// Rings are independent: a caller may find the curbs of two sets of rows at once (`part` 0 and 1).
+void GroundClassifier::begin_curbs(const range_image::RangeImage& image) { curb_.assign(image.point_count(), 0); }
 
-void GroundClassifier::find_curbs_in_rows(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
-                                          int row_begin, int row_end, CurbScratch& scratch) {
+void GroundClassifier::find_curbs(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
+                                  int row_begin, int row_end, int part) {
+  CurbScratch& scratch = curb_scratch_[static_cast<std::size_t>(part)];
   std::uint8_t* const curb = curb_.data();
   const auto order = image.order();
   const float radius = config_.curb_radius_m;

@@ -13,7 +13,6 @@
 #include <span>
 #include <vector>
 
-#include "core/parallel/helper_thread.hpp"
 #include "core/range_image/range_image.hpp"
 
 namespace saloam::labeller {
@@ -38,10 +37,12 @@ struct GroundClassConfig {
 class GroundClassifier {
  public:
   explicit GroundClassifier(const GroundClassConfig& config = {}) : config_(config) {}
-  /// The curb returns among the ground, in two halves of the rows with a `helper`; first,
+  /// The curb returns among the ground: begin_curbs(), then find_curbs() for every row, in
+  /// parts that may run at once on two threads (`part` 0 and 1: each has its working arrays);
   /// then classify() with the same image and ground.
-  void find_curbs(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
-                  parallel::HelperThread* helper = nullptr);
+  void begin_curbs(const range_image::RangeImage& image);
+  void find_curbs(const range_image::RangeImage& image, std::span<const std::uint8_t> ground, int row_begin,
+                  int row_end, int part);
   /// Per point of the last find_curbs(): 1 for a curb return.
   std::span<const std::uint8_t> curbs() const { return curb_; }
   /// ground_class[i] for points with ground[i] != 0 (others untouched); rough[i] marks ground
@@ -50,15 +51,13 @@ class GroundClassifier {
                 std::span<const std::uint8_t> rough, std::vector<std::uint16_t>& ground_class);
 
  private:
-  /// One thread's part of find_curbs(): the working arrays of one ring at a time.
+  /// One part's working arrays of find_curbs(), for one ring at a time.
   struct CurbScratch {
     std::vector<std::uint32_t> index;         ///< the ring's ground returns, in ring order
     std::vector<float> arc;                   ///< their arc length along the ring (and a sentinel)
     std::vector<std::uint32_t> first, last;   ///< each one's window (into index)
     std::vector<std::vector<float>> z_max, z_min;  ///< sparse tables of z (z_max[0]: z itself)
   };
-  void find_curbs_in_rows(const range_image::RangeImage& image, std::span<const std::uint8_t> ground, int row_begin,
-                          int row_end, CurbScratch& scratch);
   void grow_road(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
                  std::span<const std::uint8_t> terrain);
 
@@ -70,7 +69,7 @@ class GroundClassifier {
   std::vector<float> level_;  ///< carried road height of road returns
   std::vector<std::uint8_t> terrain_;
   std::vector<std::uint32_t> queue_;
-  std::array<CurbScratch, 2> curb_scratch_;  ///< the lower rows', the upper rows'
+  std::array<CurbScratch, 2> curb_scratch_;  ///< per part of find_curbs()
   std::vector<std::int32_t> ground_sat_, rough_sat_;  ///< summed-area tables, (rows+1) x (columns+1)
 };
 

@@ -27,19 +27,8 @@ RuleBasedLabeller::RuleBasedLabeller(const LabellerConfig& config)
       poles_(config.poles),
       ground_classifier_(config.ground_classes) {}
 
-// Each point's test reads the ground and the coordinates of its window and writes its own
-// flag: in two halves of the rows, split where half of the returns that are not ground lie
-// below (the upper rows see most of the objects).
-void RuleBasedLabeller::mark_outliers() {
-  const std::size_t n = image_.point_count();
-  outlier_.assign(n, 0);
-  const std::span<const std::uint8_t> ground = ground_result_.ground;
-  const int split = image_.split_row([&](std::uint32_t i) { return ground[i] == 0 ? 1 : 0; });
-  parallel::fork_join(
-      helper_.get(), [&] { mark_outliers_in_rows(0, split); }, [&] { mark_outliers_in_rows(split, image_.rows()); });
-}
-
-void RuleBasedLabeller::mark_outliers_in_rows(int first_row, int end_row) {
+// Each point's test reads the ground and the coordinates of its window, and writes its own flag.
+void RuleBasedLabeller::mark_outliers(int first_row, int end_row) {
   const OutlierConfig& c = config_.outliers;
   const std::span<const std::uint32_t> order = image_.order();
   for (std::uint32_t q = image_.row_begin(first_row); q < image_.row_begin(end_row); ++q) {
@@ -165,22 +154,32 @@ void RuleBasedLabeller::release_feet() {
   }
 }
 
-// Roughness of objects and of the ground in one pass, each from its own returns; objects get a
-// texture (smooth, rough), the ground a rough flag (grass, gravel). A point's roughness reads
-// its own ring only: in two halves of the rows, split at half of the returns.
-void RuleBasedLabeller::compute_texture() {
+// Per row, what the rows' returns say of themselves: outliers, roughness and texture, curbs.
+// Each reads the ground (and the coordinates of its window) and writes the row's own entries;
+// the roughness reads the outlier flags of its own ring only. So two threads can take half of
+// the rows each, split at half of the returns: the lower rows hold most of the ground (curbs),
+// the upper most of the objects (outliers), and the roughness follows the returns.
+void RuleBasedLabeller::describe_rows() {
   const std::size_t n = image_.point_count();
+  outlier_.assign(n, 0);
   mask_.assign(n, 0);
   group_.assign(n, 0);
   roughness_.assign(n, kNoRoughness);
   texture_.assign(n, kTextureUnknown);
   ground_rough_.assign(n, 0);
-  const int split = image_.split_row([](std::uint32_t) { return 1; });
-  parallel::fork_join(
-      helper_.get(), [&] { compute_texture_in_rows(0, split); }, [&] { compute_texture_in_rows(split, image_.rows()); });
+  ground_classifier_.begin_curbs(image_);
+  const int split = image_.middle_row();
+  const auto rows = [&](int first_row, int end_row, int part) {
+    mark_outliers(first_row, end_row);
+    compute_texture(first_row, end_row);
+    ground_classifier_.find_curbs(image_, ground_result_.ground, first_row, end_row, part);
+  };
+  parallel::fork_join(helper_.get(), [&] { rows(0, split, 0); }, [&] { rows(split, image_.rows(), 1); });
 }
 
-void RuleBasedLabeller::compute_texture_in_rows(int row_begin, int row_end) {
+// Roughness of objects and of the ground in one pass, each from its own returns; objects get a
+// texture (smooth, rough), the ground a rough flag (grass, gravel).
+void RuleBasedLabeller::compute_texture(int row_begin, int row_end) {
   using namespace semantic;
   const std::span<const std::uint32_t> order = image_.order();
   const std::uint32_t begin = image_.row_begin(row_begin), end = image_.row_begin(row_end);
@@ -309,12 +308,10 @@ void RuleBasedLabeller::label_grouped(const Scan& scan, std::vector<semantic::La
   release_feet();
   timings_.ground_ms = ms_since(t);
 
-  // Outliers, texture, curbs and the clustering each take both threads, in halves of the
+  // Outliers, texture and curbs, then the clustering, each on both threads in halves of the
   // rows; then the segments' names here while the ground's classes (road, sidewalk, terrain)
   // are found on the helper. Each part reads the ground split and writes results of its own.
-  mark_outliers();
-  compute_texture();
-  ground_classifier_.find_curbs(image_, ground_result_.ground, helper_.get());
+  describe_rows();
   clustering_.cluster(image_, mask_, clusters_);
   parallel::fork_join(
       helper_.get(), [&] { name_segments(); },

@@ -121,11 +121,10 @@ class RuleBasedLabeller {
   void group_by_ring(const Scan& scan);
   /// Labels the image's points, which are the scan's grouped by ring.
   void label_grouped(const Scan& scan, std::vector<semantic::LabelWord>& out);
-  void mark_outliers();
-  void mark_outliers_in_rows(int first_row, int end_row);
   void release_feet();
-  void compute_texture();
-  void compute_texture_in_rows(int row_begin, int row_end);
+  void describe_rows();
+  void mark_outliers(int first_row, int end_row);
+  void compute_texture(int row_begin, int row_end);
   void name_segments();
   void find_vehicles_on_the_road();
 

@@ -87,6 +87,14 @@ class RangeImage {
     return rows_;
   }
 
+  /// The first row of the upper half of the placed points (rows below it hold at most half):
+  /// where a stage whose work follows the returns splits its rows between two threads.
+  int middle_row() const {
+    int r = 0;
+    while (r < rows_ && 2 * static_cast<std::size_t>(row_end(r)) <= order_.size()) ++r;
+    return r;
+  }
+
   /// Column of a clockwise azimuth in [0, 2 pi).
   int column_of(float azimuth_rad) const;
   /// A column index brought back into [0, columns) (for c within one revolution of it).

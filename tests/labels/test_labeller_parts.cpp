@@ -553,7 +553,11 @@ TEST(GroundClasses, CurbsAreTheHeightSpanOfTheirArcWindow) {
   parallel::HelperThread helper("test-curbs2");
   for (parallel::HelperThread* h : {static_cast<parallel::HelperThread*>(nullptr), &helper}) {
     labeller::GroundClassifier classifier(config);
-    classifier.find_curbs(image, ground, h);
+    classifier.begin_curbs(image);
+    const int split = h != nullptr ? image.middle_row() : image.rows();
+    parallel::fork_join(
+        h, [&] { classifier.find_curbs(image, ground, 0, split, 0); },
+        [&] { classifier.find_curbs(image, ground, split, image.rows(), 1); });
     const std::span<const std::uint8_t> found = classifier.curbs();
     ASSERT_EQ(found.size(), expected.size());
     for (std::size_t i = 0; i < expected.size(); ++i) ASSERT_EQ(found[i], expected[i]) << "point " << i;
