@@ -16,11 +16,6 @@ constexpr float kTwoPi = 2.0F * std::numbers::pi_v<float>;
 
 }  // namespace
 
-int RangeImage::column_of(float azimuth_rad) const {
-  const int c = static_cast<int>(azimuth_rad * (static_cast<float>(columns_) / kTwoPi));
-  return std::clamp(c, 0, columns_ - 1);
-}
-
 // In three steps, each in two halves on the helper (the same image as with one thread): the
 // points' values, written where the image keeps them; then the cells' counts and the points'
 // ranks within their cells, for the lower and the upper half of the rows; then the cells'
@@ -73,46 +68,64 @@ void RangeImage::build(const Scan& scan, const RangeImageConfig& config, std::sp
       [&] { place_points(mid_row, static_cast<std::size_t>(rows_), placed_below); });
 }
 
-// Read in the scan's order, written in the image's: the scan is read once, sequentially.
+// Read in the scan's order, written in the image's: the scan is read once, sequentially. The
+// arrays are written through local pointers: through the vectors, the compiler reloaded every
+// data pointer after each store.
 int RangeImage::fill_points(const Scan& scan, std::span<const std::uint32_t> place, std::size_t begin, std::size_t end,
                             float min_range2) {
+  const LidarPoint* const points = scan.points.data();
+  const std::uint32_t* const to = place.empty() ? nullptr : place.data();
+  float* const x = x_.data();
+  float* const y = y_.data();
+  float* const z = z_.data();
+  float* const range = range_.data();
+  float* const range_xy = range_xy_.data();
+  float* const azimuth = azimuth_.data();
+  float* const intensity = intensity_.data();
+  std::uint16_t* const row = row_.data();
+  std::uint16_t* const column = column_.data();
   int max_ring = -1;
   for (std::size_t j = begin; j < end; ++j) {
-    const LidarPoint& p = scan.points[j];
-    const std::size_t i = place.empty() ? j : place[j];
-    x_[i] = p.x_m;
-    y_[i] = p.y_m;
-    z_[i] = p.z_m;
+    const LidarPoint& p = points[j];
+    const std::size_t i = to == nullptr ? j : to[j];
+    x[i] = p.x_m;
+    y[i] = p.y_m;
+    z[i] = p.z_m;
     const float rxy2 = p.x_m * p.x_m + p.y_m * p.y_m;
     const float r2 = rxy2 + p.z_m * p.z_m;
-    range_xy_[i] = std::sqrt(rxy2);
-    range_[i] = std::sqrt(r2);
+    range_xy[i] = std::sqrt(rxy2);
+    range[i] = std::sqrt(r2);
     float az = -fast_atan2(p.y_m, p.x_m);  // clockwise, as the sensor turns
     if (az < 0.0F) az += kTwoPi;
-    azimuth_[i] = az;
-    intensity_[i] = p.intensity;
+    azimuth[i] = az;
+    intensity[i] = p.intensity;
     const bool ok = std::isfinite(r2) && r2 >= min_range2;
-    row_[i] = ok ? p.ring : kNotPlaced;
-    column_[i] = ok ? static_cast<std::uint16_t>(column_of(az)) : 0;
+    row[i] = ok ? p.ring : kNotPlaced;
+    column[i] = ok ? static_cast<std::uint16_t>(column_of(az)) : 0;
     if (ok) max_ring = std::max<int>(max_ring, p.ring);
   }
   return max_ring;
 }
 
 // cell_begin_[c + 1] counts cell c's points, and position_ holds each point's rank in its
-// cell (in scan order); then the counts become sums over the half's cells.
+// cell (in scan order); then the counts become sums over the half's cells. (Both steps read
+// and write through local pointers, as fill_points() does.)
 std::uint32_t RangeImage::count_cells(std::size_t row_begin, std::size_t row_end) {
   const std::size_t n = row_.size();
   const std::size_t columns = static_cast<std::size_t>(columns_);
+  const std::uint16_t* const row = row_.data();
+  const std::uint16_t* const column = column_.data();
+  std::uint32_t* const position = position_.data();
+  std::uint32_t* const cell_begin = cell_begin_.data();
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t r = row_[i];
+    const std::size_t r = row[i];
     if (r < row_begin || r >= row_end) continue;  // also the points not placed
-    position_[i] = cell_begin_[r * columns + column_[i] + 1]++;
+    position[i] = cell_begin[r * columns + column[i] + 1]++;
   }
   std::uint32_t sum = 0;
   for (std::size_t c = row_begin * columns; c < row_end * columns; ++c) {
-    sum += cell_begin_[c + 1];
-    cell_begin_[c + 1] = sum;
+    sum += cell_begin[c + 1];
+    cell_begin[c + 1] = sum;
   }
   return sum;
 }
@@ -122,28 +135,41 @@ std::uint32_t RangeImage::count_cells(std::size_t row_begin, std::size_t row_end
 void RangeImage::place_points(std::size_t row_begin, std::size_t row_end, std::uint32_t offset) {
   const std::size_t columns = static_cast<std::size_t>(columns_);
   const std::size_t first_cell = row_begin * columns, last_cell = row_end * columns;
+  std::uint32_t* const cell_begin = cell_begin_.data();
   if (offset != 0) {
-    for (std::size_t c = first_cell + 1; c <= last_cell; ++c) cell_begin_[c] += offset;
+    for (std::size_t c = first_cell + 1; c <= last_cell; ++c) cell_begin[c] += offset;
   }
   const std::size_t n = row_.size();
+  const std::uint16_t* const row = row_.data();
+  const std::uint16_t* const column = column_.data();
+  const float* const azimuth = azimuth_.data();
+  std::uint32_t* const position = position_.data();
+  std::uint32_t* const order = order_.data();
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t r = row_[i];
+    const std::size_t r = row[i];
     if (r == kNotPlaced) {
-      if (row_begin == 0) position_[i] = 0xFFFFFFFFu;
+      if (row_begin == 0) position[i] = 0xFFFFFFFFu;
       continue;
     }
     if (r < row_begin || r >= row_end) continue;
-    position_[i] += cell_begin_[r * columns + column_[i]];
-    order_[position_[i]] = static_cast<std::uint32_t>(i);
+    position[i] += cell_begin[r * columns + column[i]];
+    order[position[i]] = static_cast<std::uint32_t>(i);
   }
-  // Order the few shared cells by azimuth so that a row is a sequence along the ring.
+  // Order the few shared cells by azimuth so that a row is a sequence along the ring (ties by
+  // index: one order whatever the sort). Most hold two points: a compare and a swap.
+  const auto before = [azimuth](std::uint32_t a, std::uint32_t q) {
+    return azimuth[a] < azimuth[q] || (azimuth[a] == azimuth[q] && a < q);
+  };
   for (std::size_t c = first_cell; c < last_cell; ++c) {
-    const std::uint32_t b = cell_begin_[c];
-    const std::uint32_t e = cell_begin_[c + 1];
+    const std::uint32_t b = cell_begin[c];
+    const std::uint32_t e = cell_begin[c + 1];
     if (e - b < 2) continue;
-    std::sort(order_.begin() + b, order_.begin() + e,
-              [this](std::uint32_t a, std::uint32_t q) { return azimuth_[a] < azimuth_[q] || (azimuth_[a] == azimuth_[q] && a < q); });
-    for (std::uint32_t k = b; k < e; ++k) position_[order_[k]] = k;
+    if (e - b == 2) {
+      if (before(order[b + 1], order[b])) std::swap(order[b], order[b + 1]);
+    } else {
+      std::sort(order + b, order + e, before);
+    }
+    for (std::uint32_t k = b; k < e; ++k) position[order[k]] = k;
   }
 }
 

@@ -4,7 +4,9 @@
 // returns put two points in one bin) or none (no return). Points of a row are stored in
 // column order, so a ring is also a sequence of points to walk along.
 
+#include <algorithm>
 #include <cstdint>
+#include <numbers>
 #include <span>
 #include <vector>
 
@@ -95,8 +97,11 @@ class RangeImage {
     return r;
   }
 
-  /// Column of a clockwise azimuth in [0, 2 pi).
-  int column_of(float azimuth_rad) const;
+  /// Column of a clockwise azimuth in [0, 2 pi). Inline: the image's build calls it per point.
+  int column_of(float azimuth_rad) const {
+    const int c = static_cast<int>(azimuth_rad * (static_cast<float>(columns_) / (2.0F * std::numbers::pi_v<float>)));
+    return std::clamp(c, 0, columns_ - 1);
+  }
   /// A column index brought back into [0, columns) (for c within one revolution of it).
   int wrap_column(int c) const { return c < 0 ? c + columns_ : (c >= columns_ ? c - columns_ : c); }
   /// Position in order() of the return `offset` places along the ring from the one at
