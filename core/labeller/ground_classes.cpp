@@ -17,10 +17,16 @@ void build_table(const range_image::RangeImage& image, std::span<const std::uint
   for (std::uint32_t i : image.order()) {
     if (flag[i]) ++t[static_cast<std::size_t>(image.row(i) + 1) * stride + image.column(i) + 1];
   }
+  // Each row's running sum stays in a register: summed through t[k - 1], each cell waited for
+  // the store of the one before it. (Integer sums: the same table either way.)
+  std::int32_t* const table = t.data();
   for (int r = 1; r <= image.rows(); ++r) {
+    std::int32_t* const row = table + static_cast<std::size_t>(r) * stride;
+    const std::int32_t* const above = row - stride;
+    std::int32_t row_sum = 0;
     for (int c = 1; c <= image.columns(); ++c) {
-      const std::size_t k = static_cast<std::size_t>(r) * stride + static_cast<std::size_t>(c);
-      t[k] += t[k - 1] + t[k - stride] - t[k - stride - 1];
+      row_sum += row[c];
+      row[c] = above[c] + row_sum;
     }
   }
 }
