@@ -74,17 +74,21 @@ void GroundClassifier::find_curbs(const range_image::RangeImage& image, std::spa
   for (int r = row_begin; r < row_end; ++r) {
     const std::uint32_t begin = image.row_begin(r), end = image.row_end(r);
     const std::size_t most = end - begin;
+    if (most == 0) continue;
     if (scratch.index.size() < most) {
       scratch.index.resize(most);
       scratch.arc.resize(most + 1);
       scratch.first.resize(most);
       scratch.last.resize(most);
     }
+    // Levels 0 .. bit_width(window length) - 1, and no window is longer than the ring.
+    const auto most_levels = static_cast<std::size_t>(std::bit_width(most));
+    if (z_max.size() < most_levels) z_max.resize(most_levels);
+    if (z_min.size() < most_levels) z_min.resize(most_levels);
     std::uint32_t* const index = scratch.index.data();
     float* const arc = scratch.arc.data();
-    if (z_max.empty()) z_max.emplace_back();
     if (z_max[0].size() < most) z_max[0].resize(most);
-    float* z = z_max[0].data();  // level 0 of both tables: the heights themselves
+    float* const z = z_max[0].data();  // level 0 of both tables: the heights themselves
     std::size_t m = 0;
     float s = 0.0F, last_x = 0.0F, last_y = 0.0F;
     for (std::uint32_t k = begin; k < end; ++k) {
@@ -124,11 +128,7 @@ void GroundClassifier::find_curbs(const range_image::RangeImage& image, std::spa
       longest = std::max(longest, hi - lo + 1);
     }
     // Level l holds the extremes of the 2^l returns from q on, for q + 2^l <= m.
-    int levels = 1;
-    while ((std::size_t{1} << levels) <= longest) ++levels;
-    if (z_max.size() < static_cast<std::size_t>(levels)) z_max.resize(static_cast<std::size_t>(levels));
-    if (z_min.size() < static_cast<std::size_t>(levels)) z_min.resize(static_cast<std::size_t>(levels));
-    z = z_max[0].data();  // (moved with the outer vector, the same storage; read again all the same)
+    const int levels = std::bit_width(longest);
     for (int l = 1; l < levels; ++l) {
       const std::size_t half = std::size_t{1} << (l - 1);
       const std::size_t count = m + 1 - 2 * half;

@@ -22,10 +22,11 @@ struct RoughnessConfig {
 
 inline constexpr float kNoRoughness = -1.0F;
 
-/// roughness[i] in metres for the points of rows [row_begin, row_end), kNoRoughness where no
-/// chord is valid (roughness holds an entry per point; other rows' are left alone: rings are
-/// independent). Points with group[i] == 0 are skipped; the chord ends of a point must be of
-/// its group (ground and objects apart).
+/// roughness[i] in metres for the points of rows [row_begin, row_end) that have a valid chord.
+/// `roughness` holds an entry per point, filled with kNoRoughness by the caller: points without
+/// a valid chord, and other rows, are left alone (rings are independent, so two threads may
+/// each take some rows). Points with group[i] == 0 are skipped; the chord ends of a point must
+/// be of its group (ground and objects apart).
 void compute_roughness(const range_image::RangeImage& image, std::span<const std::uint8_t> group,
                        const RoughnessConfig& config, int row_begin, int row_end, std::span<float> roughness);
 

@@ -504,7 +504,7 @@ TEST(GroundClasses, CurbsAreTheHeightSpanOfTheirArcWindow) {
   std::mt19937 random(11);
   std::uniform_real_distribution<float> noise(-0.02F, 0.02F), unit(0.0F, 1.0F);
   Scan scan;
-  for (int ring = 0; ring < 6; ++ring) {
+  for (int ring = 1; ring < 7; ++ring) {  // row 0 holds no return
     const float radius = 4.0F + 3.0F * static_cast<float>(ring);
     const int returns = 1800 + 37 * ring;
     float step = 0.0F;
