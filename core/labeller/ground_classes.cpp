@@ -8,49 +8,6 @@
 #include "core/semantic/semantic_class.hpp"
 
 namespace saloam::labeller {
-namespace {
-
-// Summed-area table of per-point flags over range-image cells.
-void build_table(const range_image::RangeImage& image, std::span<const std::uint8_t> flag, std::vector<std::int32_t>& t) {
-  const std::size_t stride = static_cast<std::size_t>(image.columns()) + 1;
-  t.assign(static_cast<std::size_t>(image.rows() + 1) * stride, 0);
-  for (std::uint32_t i : image.order()) {
-    if (flag[i]) ++t[static_cast<std::size_t>(image.row(i) + 1) * stride + image.column(i) + 1];
-  }
-  // Each row's running sum stays in a register: summed through t[k - 1], each cell waited for
-  // the store of the one before it. (Integer sums: the same table either way.)
-  std::int32_t* const table = t.data();
-  for (int r = 1; r <= image.rows(); ++r) {
-    std::int32_t* const row = table + static_cast<std::size_t>(r) * stride;
-    const std::int32_t* const above = row - stride;
-    std::int32_t row_sum = 0;
-    for (int c = 1; c <= image.columns(); ++c) {
-      row_sum += row[c];
-      row[c] = above[c] + row_sum;
-    }
-  }
-}
-
-// Count in rows [r0, r1], columns [c - h, c + h] (wrapping).
-int window(const std::vector<std::int32_t>& t, int columns, int r0, int r1, int c, int h) {
-  const std::size_t stride = static_cast<std::size_t>(columns) + 1;
-  const auto box = [&](int a, int b) {
-    const auto at = [&](int r, int cc) { return t[static_cast<std::size_t>(r) * stride + static_cast<std::size_t>(cc)]; };
-    return at(r1 + 1, b + 1) - at(r0, b + 1) - at(r1 + 1, a) + at(r0, a);
-  };
-  int c0 = c - h, c1 = c + h, sum = 0;
-  if (c0 < 0) {
-    sum += box(c0 + columns, columns - 1);
-    c0 = 0;
-  }
-  if (c1 >= columns) {
-    sum += box(0, c1 - columns);
-    c1 = columns - 1;
-  }
-  return sum + box(c0, c1);
-}
-
-}  // namespace
 
 // Along each ring, the ground height span within curb_radius_m of arc length around every
 // return. The ring's arc lengths and heights are gathered first; two pointers give each
@@ -232,17 +189,16 @@ void GroundClassifier::classify(const range_image::RangeImage& image, std::span<
   const std::size_t n = image.point_count();
   ground_class.resize(n);
   const int rows = image.rows();
-  const int columns = image.columns();
-  build_table(image, ground, ground_sat_);
-  build_table(image, rough, rough_sat_);
+  ground_counts_.build(image, [&](std::uint32_t i) { return ground[i] != 0; });
+  rough_counts_.build(image, [&](std::uint32_t i) { return rough[i] != 0; });
   terrain_.assign(n, 0);
   for (std::uint32_t i : image.order()) {
     if (!ground[i]) continue;
     const int r = image.row(i);
     const int r0 = std::max(0, r - config_.terrain_half_rows);
     const int r1 = std::min(rows - 1, r + config_.terrain_half_rows);
-    const int g = window(ground_sat_, columns, r0, r1, image.column(i), config_.terrain_half_columns);
-    const int rg = window(rough_sat_, columns, r0, r1, image.column(i), config_.terrain_half_columns);
+    const int g = ground_counts_.window(r0, r1, image.column(i), config_.terrain_half_columns);
+    const int rg = rough_counts_.window(r0, r1, image.column(i), config_.terrain_half_columns);
     terrain_[i] = g > 0 && static_cast<float>(rg) >= config_.terrain_min_fraction * static_cast<float>(g);
   }
   grow_road(image, ground, terrain_);

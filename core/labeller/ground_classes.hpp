@@ -13,6 +13,7 @@
 #include <span>
 #include <vector>
 
+#include "core/range_image/cell_counts.hpp"
 #include "core/range_image/range_image.hpp"
 
 namespace saloam::labeller {
@@ -70,7 +71,7 @@ class GroundClassifier {
   std::vector<std::uint8_t> terrain_;
   std::vector<std::uint32_t> queue_;
   std::array<CurbScratch, 2> curb_scratch_;  ///< per part of find_curbs()
-  std::vector<std::int32_t> ground_sat_, rough_sat_;  ///< summed-area tables, (rows+1) x (columns+1)
+  range_image::CellCounts ground_counts_, rough_counts_;  ///< ground returns, rough ground returns
 };
 
 }  // namespace saloam::labeller

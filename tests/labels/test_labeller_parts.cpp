@@ -20,6 +20,7 @@
 #include "core/labeller/range_clustering.hpp"
 #include "core/labeller/segment_features.hpp"
 #include "core/parallel/helper_thread.hpp"
+#include "core/range_image/cell_counts.hpp"
 #include "core/range_image/fast_atan2.hpp"
 #include "core/range_image/range_image.hpp"
 #include "core/semantic/label_metrics.hpp"
@@ -495,6 +496,35 @@ TEST(Labeller, AVehicleSideOnTheRoadIsAVehicleAWallBehindTheCurbIsNot) {
   street.boxes.push_back({{-40.0F, -9.0F, g}, {40.0F, -4.0F, g + 0.12F}});      // curb and a 5 m sidewalk
   street.boxes.push_back({{-4.0F, -11.45F, g}, {4.0F, -9.0F, g + 3.3F}});      // a shed behind it
   EXPECT_EQ(majority_on(street, 1, rules), semantic::kBuilding);
+}
+
+// The count in a window of rows and wrapping columns is the count of its cells' returns.
+TEST(CellCounts, WindowsCountTheirCellsReturnsAcrossColumnZero) {
+  test::SyntheticScene scene;
+  scene.boxes.push_back({{8.0F, -3.0F, -1.73F}, {12.0F, 5.0F, 1.0F}});  // across azimuth 0
+  const Scan scan = test::render(scene);
+  RangeImage image;
+  image.build(scan, RangeImageConfig{512, 0.5F});
+  std::mt19937 random(5);
+  std::vector<std::uint8_t> flag(image.point_count());
+  for (std::uint8_t& f : flag) f = random() % 3 == 0 ? 1 : 0;
+  range_image::CellCounts counts;
+  counts.build(image, [&](std::uint32_t i) { return flag[i] != 0; });
+  std::uniform_int_distribution<int> row(0, image.rows() - 1), column(0, image.columns() - 1), half(0, 20);
+  int nonzero = 0;
+  for (int q = 0; q < 2000; ++q) {
+    const int a = row(random), b = row(random), c = q < 200 ? q % 8 : column(random), h = half(random);
+    const int r0 = std::min(a, b), r1 = std::max(a, b);
+    int expected = 0;
+    for (int r = r0; r <= r1; ++r) {
+      for (int dc = -h; dc <= h; ++dc) {
+        for (std::uint32_t i : image.cell(r, image.wrap_column(c + dc))) expected += flag[i];
+      }
+    }
+    ASSERT_EQ(counts.window(r0, r1, c, h), expected) << "rows " << r0 << "-" << r1 << ", column " << c << " +- " << h;
+    nonzero += expected > 0;
+  }
+  EXPECT_GT(nonzero, 500);
 }
 
 // A curb return is a ground return whose ring neighbours within curb_radius_m of arc length
