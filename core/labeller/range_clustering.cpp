@@ -128,8 +128,18 @@ void RangeClustering::cluster(const range_image::RangeImage& image, std::span<co
   for (std::uint32_t i = 0; i < n; ++i) parent_[i] = i;
   const auto order = image.order();
   const int rows = image.rows();
-  // The first row of the upper half: half of the points to cluster below it.
-  const int split = helper_ != nullptr ? image.split_row([&](std::uint32_t i) { return mask[i] != 0 ? 1 : 0; }) : rows;
+  int split = rows;  // the first row of the upper half: half of the points to cluster below it
+  if (helper_ != nullptr) {
+    std::size_t total = 0;
+    for (std::uint32_t i : order) total += mask[i] != 0;
+    std::size_t below = 0;
+    for (split = 0; split < rows; ++split) {
+      std::size_t in_row = 0;
+      for (std::uint32_t k = image.row_begin(split); k < image.row_end(split); ++k) in_row += mask[order[k]] != 0;
+      if (2 * (below + in_row) > total) break;
+      below += in_row;
+    }
+  }
   crossing_.clear();
   std::vector<std::pair<std::uint32_t, std::uint32_t>> none;  // the upper half links nothing across
   parallel::fork_join(

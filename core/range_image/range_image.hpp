@@ -72,23 +72,6 @@ class RangeImage {
   std::uint32_t row_begin(int r) const { return cell_begin_[static_cast<std::size_t>(r) * columns_]; }
   std::uint32_t row_end(int r) const { return cell_begin_[static_cast<std::size_t>(r + 1) * columns_]; }
 
-  /// The first row of the upper of two halves of the work: the placed points i of the rows
-  /// below it weigh at most half of the total weight(i) (a stage splits its rows there between
-  /// two threads).
-  template <typename Weight>
-  int split_row(Weight&& weight) const {
-    std::size_t total = 0;
-    for (std::uint32_t i : order_) total += weight(i);
-    std::size_t below = 0;
-    for (int r = 0; r < rows_; ++r) {
-      std::size_t in_row = 0;
-      for (std::uint32_t k = row_begin(r); k < row_end(r); ++k) in_row += weight(order_[k]);
-      if (2 * (below + in_row) > total) return r;
-      below += in_row;
-    }
-    return rows_;
-  }
-
   /// The first row of the upper half of the placed points (rows below it hold at most half):
   /// where a stage whose work follows the returns splits its rows between two threads.
   int middle_row() const {
