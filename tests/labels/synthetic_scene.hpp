@@ -12,18 +12,9 @@
 #include <Eigen/Core>
 
 #include "core/scan/scan.hpp"
+#include "tests/support/lidar_points.hpp"
 
 namespace saloam::test {
-
-/// One return at (x, y, z) on `ring`, the rest of the point left at its defaults.
-inline LidarPoint point_at(float x, float y, float z, std::uint8_t ring) {
-  LidarPoint p;
-  p.x_m = x;
-  p.y_m = y;
-  p.z_m = z;
-  p.ring = ring;
-  return p;
-}
 
 struct Box {
   Eigen::Vector3f min;

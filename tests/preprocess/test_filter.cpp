@@ -11,21 +11,14 @@
 #include "core/parallel/helper_thread.hpp"
 #include "core/preprocess/euclidean_clusters.hpp"
 #include "core/preprocess/filter.hpp"
+#include "tests/support/lidar_points.hpp"
 #include "tests/support/test_data.hpp"
 
 namespace saloam::preprocess {
 namespace {
 
 using semantic::make_label;
-
-LidarPoint at(float x, float y, float z, std::uint8_t ring = 0) {
-  LidarPoint p;
-  p.x_m = x;
-  p.y_m = y;
-  p.z_m = z;
-  p.ring = ring;
-  return p;
-}
+using test::point_at;
 
 std::uint32_t dropped(const FilterCounters& c) {
   return c.non_finite + c.duplicate_return + c.too_close + c.too_far + c.outlier + c.unlabeled + c.unknown_label +
@@ -59,12 +52,12 @@ void expect_same_with_helper(const Scan& scan, std::span<const std::uint32_t> la
 TEST(Filter, GeometricGates) {
   Scan scan;
   scan.duration_ns = 100'000'000;
-  scan.points = {at(10, 0, 0), at(3, 0, 0), at(200, 0, 0), at(std::numeric_limits<float>::quiet_NaN(), 0, 0),
-                 at(0, std::numeric_limits<float>::infinity(), 0), at(0, -20, 1, 7)};
+  scan.points = {point_at(10, 0, 0), point_at(3, 0, 0), point_at(200, 0, 0), point_at(std::numeric_limits<float>::quiet_NaN(), 0, 0),
+                 point_at(0, std::numeric_limits<float>::infinity(), 0), point_at(0, -20, 1, 7)};
   scan.points[5].time_offset_ns = 25'000'000;
-  scan.points.push_back(at(12, 0, 0));
+  scan.points.push_back(point_at(12, 0, 0));
   scan.points.back().flags = kPointDuplicateReturn;
-  scan.points.push_back(at(14, 0, 0));
+  scan.points.push_back(point_at(14, 0, 0));
   scan.points.back().return_id = ReturnId::kLast;
 
   Filter filter;
@@ -94,7 +87,7 @@ TEST(Filter, LabelsWithMotion) {
   Scan scan;
   std::vector<std::uint32_t> labels;
   const auto add = [&](std::uint16_t id) {
-    scan.points.push_back(at(10.0F + static_cast<float>(scan.points.size()), 0, 0));
+    scan.points.push_back(point_at(10.0F + static_cast<float>(scan.points.size()), 0, 0));
     labels.push_back(make_label(id, 5));
   };
   const std::uint16_t ids[] = {semantic::kRoad, semantic::kOutlier, semantic::kUnlabeled, semantic::kMovingCar,
@@ -126,7 +119,7 @@ TEST(Filter, LabelsWithMotion) {
 
 TEST(Filter, LabelCountMismatchIsRefused) {
   Scan scan;
-  scan.points = {at(10, 0, 0), at(11, 0, 0)};
+  scan.points = {point_at(10, 0, 0), point_at(11, 0, 0)};
   const std::vector<std::uint32_t> labels{make_label(semantic::kRoad)};
   Filter filter;
   std::vector<LabelledPoint> kept{LabelledPoint{}};
@@ -144,16 +137,16 @@ TEST(Filter, LabelsWithoutMotionClusterMovablePoints) {
   std::vector<std::uint32_t> labels;
   for (int i = 0; i < 20; ++i) {
     for (int j = 0; j < 20; ++j) {
-      scan.points.push_back(at(10.0F + 0.05F * i, 3.0F, 0.05F * j));
+      scan.points.push_back(point_at(10.0F + 0.05F * i, 3.0F, 0.05F * j));
       labels.push_back(make_label(semantic::kCar));
     }
   }
   for (int i = 0; i < 5; ++i) {
-    scan.points.push_back(at(-20.0F, 0.1F * i, 0.0F));
+    scan.points.push_back(point_at(-20.0F, 0.1F * i, 0.0F));
     labels.push_back(make_label(semantic::kCar));
   }
   for (int i = 0; i < 10; ++i) {
-    scan.points.push_back(at(0.0F, -15.0F, 0.1F * i));
+    scan.points.push_back(point_at(0.0F, -15.0F, 0.1F * i));
     labels.push_back(make_label(semantic::kBuilding));
   }
   Filter filter;
