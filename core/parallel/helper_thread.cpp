@@ -101,21 +101,50 @@ void HelperThread::start(void* task, void (*call)(void*)) {
     }
     task_ = task;
     call_ = call;
-    picked_ = false;
     error_ = nullptr;
     busy_.store(true, std::memory_order_release);
+    pending_.store(true, std::memory_order_release);
   }
   wake_.notify_one();  // a system call only if the helper already sleeps
 }
 
+std::exception_ptr HelperThread::call_task() const {
+  try {
+    call_(task_);
+  } catch (...) {
+    return std::current_exception();
+  }
+  return nullptr;
+}
+
 void HelperThread::wait() {
+  // A helper being woken takes its task within the polling (30-70 us); one that has not by then
+  // waits for a CPU (or was never woken: one CPU, a background helper that does not poll).
+  poll(spin(), [this] { return !pending_.load(std::memory_order_acquire); });
+  if (pending_.exchange(false, std::memory_order_acq_rel)) {
+    // Not taken: run it here rather than wait for the helper to be scheduled.
+    taken_back_.fetch_add(1, std::memory_order_relaxed);
+    std::exception_ptr error = call_task();
+    {
+      const std::lock_guard lock(mutex_);
+      task_ = nullptr;
+      busy_.store(false, std::memory_order_release);
+    }
+    if (error) std::rethrow_exception(error);
+    return;
+  }
   poll(spin(), [this] { return !busy_.load(std::memory_order_acquire); });
   std::unique_lock lock(mutex_);
-  // The other CPUs are all busy (a pipeline running flat out) and the helper has not started:
-  // let it have this CPU, which the caller now leaves.
-  if (steered_ && !picked_) release_cpus(thread_.native_handle());
   done_.wait(lock, [this] { return task_ == nullptr; });
   if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+}
+
+void HelperThread::cancel() {
+  std::unique_lock lock(mutex_);
+  if (!pending_.exchange(false, std::memory_order_acq_rel)) done_.wait(lock, [this] { return task_ == nullptr; });
+  task_ = nullptr;
+  error_ = nullptr;
+  busy_.store(false, std::memory_order_release);
 }
 
 void HelperThread::loop() {
@@ -123,26 +152,22 @@ void HelperThread::loop() {
   if (background_) enter_background();
   std::unique_lock lock(mutex_);
   for (;;) {
-    if (task_ == nullptr && !stop_) {
+    if (!pending_.load(std::memory_order_acquire) && !stop_) {
       lock.unlock();
-      poll(spin(), [this] { return busy_.load(std::memory_order_acquire); });
+      poll(spin(), [this] { return pending_.load(std::memory_order_acquire); });
       lock.lock();
     }
     sleeping_ = true;
-    wake_.wait(lock, [this] { return task_ != nullptr || stop_; });
+    wake_.wait(lock, [this] { return pending_.load(std::memory_order_acquire) || stop_; });
     sleeping_ = false;
-    picked_ = true;
     if (steered_) release_cpus(pthread_self());
-    if (task_ == nullptr) return;  // stop, with nothing pending
-    void* const task = task_;
-    void (*const call)(void*) = call_;
-    lock.unlock();
-    std::exception_ptr error;
-    try {
-      call(task);
-    } catch (...) {
-      error = std::current_exception();
+    // The caller may have taken the task back since; then look for the next one.
+    if (!pending_.exchange(false, std::memory_order_acq_rel)) {
+      if (stop_) return;
+      continue;
     }
+    lock.unlock();
+    const std::exception_ptr error = call_task();
     lock.lock();
     error_ = error;
     task_ = nullptr;

@@ -14,11 +14,18 @@
 // burst a task is handed over and joined in about a microsecond. The polling is bounded:
 // between bursts the helper sleeps, and leaves the core to the other stages. A background
 // helper (mapping's) never polls: there the cycles matter more than the microseconds.
+//
+// A task the helper has not taken when the caller has finished its own half and polled as long
+// is taken back and run by the caller (HelperThread::wait): the helper is late, its CPU busy
+// with another thread or taken by the hypervisor, and waiting for it would leave the caller's
+// CPU idle for as long. Either way each task runs once, on outputs no other task writes: the
+// same result.
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <exception>
 #include <mutex>
 #include <pthread.h>
@@ -43,8 +50,14 @@ class HelperThread {
   void run(F& task) {
     start(&task, [](void* f) { (*static_cast<F*>(f))(); });
   }
-  /// Returns once the task has finished; rethrows what it threw.
+  /// Returns once the task has finished; rethrows what it threw. A task the helper has not
+  /// taken within the polling is run here, on the calling thread.
   void wait();
+  /// Drops the task if the helper has not taken it, else waits for it to finish; what it threw
+  /// is dropped too. For a caller that fails before its wait().
+  void cancel();
+  /// Tasks that wait() ran on the calling thread because the helper had not taken them.
+  std::uint64_t taken_back() const { return taken_back_.load(std::memory_order_relaxed); }
 
   /// How long each side polls before it sleeps, the helper for the next task, the caller for
   /// the helper's end: long enough for the gaps within a burst, short enough not to take much
@@ -62,6 +75,8 @@ class HelperThread {
   void start(void* task, void (*call)(void*));
   std::chrono::microseconds spin() const;  ///< how long to poll now
   void loop();
+  /// Runs the task on the calling thread; returns what it threw.
+  std::exception_ptr call_task() const;
   /// Lets the helper run on every CPU of the process again (mutex_ held).
   void release_cpus(pthread_t helper);
 
@@ -75,11 +90,14 @@ class HelperThread {
   void (*call_)(void*) = nullptr;
   // Mirror task_ != nullptr for polling without the mutex (set and cleared under it).
   std::atomic<bool> busy_{false};
+  // Handed over and taken by neither side yet: set under mutex_ by start(), cleared by the one
+  // side (helper or caller) whose exchange finds it set.
+  std::atomic<bool> pending_{false};
+  std::atomic<std::uint64_t> taken_back_{0};
   std::exception_ptr error_;
   bool stop_ = false;
   bool sleeping_ = false;  // guarded by mutex_: the helper waits on wake_ (not polling)
   bool steered_ = false;   // guarded by mutex_: start() kept the sleeping helper off the caller's CPU
-  bool picked_ = false;    // guarded by mutex_: the helper has taken the pending task
   std::thread thread_;     // last: started once the members above exist
 };
 
@@ -96,8 +114,9 @@ bool other_cpus_idle();
 std::chrono::microseconds helper_spin();
 
 /// Runs `on_helper` on `helper` and `here` on the calling thread, and returns when both are
-/// done (rethrowing the first failure, the caller's own first). Without a helper (nullptr) it
-/// runs `here`, then `on_helper`, on the calling thread.
+/// done (rethrowing the first failure, the caller's own first). Without a helper (nullptr), or
+/// when the helper has not taken it by the end of `here`, `on_helper` runs after `here` on the
+/// calling thread; if `here` throws first, it runs only if the helper had already taken it.
 template <typename Here, typename OnHelper>
 void fork_join(HelperThread* helper, Here&& here, OnHelper&& on_helper) {
   if (helper == nullptr) {
@@ -109,10 +128,7 @@ void fork_join(HelperThread* helper, Here&& here, OnHelper&& on_helper) {
   try {
     here();
   } catch (...) {
-    try {
-      helper->wait();  // on_helper still runs on state the caller owns: let it finish first
-    } catch (...) {
-    }
+    helper->cancel();  // a running on_helper uses state the caller owns: let it finish first
     throw;
   }
   helper->wait();

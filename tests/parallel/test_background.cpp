@@ -7,6 +7,7 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <atomic>
 #include <thread>
 
 #include "core/parallel/background.hpp"
@@ -44,11 +45,21 @@ TEST(Background, OffKeepsTheDefaultOnSwitchesToBatch) {
   EXPECT_EQ(background_counts().refused, 0U);
 
   HelperThread background_helper("test-bg", true), helper("test-fg");
-  int policy = -1, helper_policy = -1;
-  fork_join(&background_helper, [] {}, [&] { policy = policy_of_this_thread(); });
-  fork_join(&helper, [] {}, [&] { helper_policy = policy_of_this_thread(); });
-  EXPECT_EQ(policy, SCHED_BATCH);
-  EXPECT_EQ(helper_policy, SCHED_OTHER);
+  // The policy of each helper's own thread: the caller's half lasts until the helper has taken
+  // its half (else the caller would take it back and run it at its own policy).
+  const auto policy_on = [](HelperThread& on) {
+    int policy = -1;
+    std::atomic<bool> taken{false};
+    fork_join(
+        &on, [&] { while (!taken) std::this_thread::yield(); },
+        [&] {
+          policy = policy_of_this_thread();
+          taken = true;
+        });
+    return policy;
+  };
+  EXPECT_EQ(policy_on(background_helper), SCHED_BATCH);
+  EXPECT_EQ(policy_on(helper), SCHED_OTHER);
   EXPECT_EQ(policy_of_this_thread(), SCHED_OTHER) << "only the threads that enter the background";
   set_background_scheduling(false);
 }

@@ -1,11 +1,14 @@
-// The fork-join helper: both halves run, the helper's on another thread; failures reach the
-// caller; it is reusable and shuts down with or without a task handed over.
+// The fork-join helper: both halves run, the helper's on another thread unless the caller takes
+// it back; failures reach the caller; it is reusable and shuts down with or without a task
+// handed over.
 
 #include <gtest/gtest.h>
 
 #include <sched.h>
 
 #include <atomic>
+#include <chrono>
+#include <cstdint>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -15,13 +18,26 @@
 namespace saloam::parallel {
 namespace {
 
+// Keeps the calling thread busy (not asleep) for `duration`.
+void busy_for(std::chrono::microseconds duration) {
+  const auto end = std::chrono::steady_clock::now() + duration;
+  while (std::chrono::steady_clock::now() < end) {
+  }
+}
+
 TEST(HelperThread, RunsTheOtherHalfOnItsOwnThreadAndJoins) {
   HelperThread helper("test-helper");
   std::vector<int> here_out(1000), helper_out(1000);
-  std::thread::id helper_id;
+  int on_helper = 0, on_caller = 0;
   for (int round = 0; round < 200; ++round) {
+    std::thread::id helper_id;
     fork_join(
-        &helper, [&] { for (int i = 0; i < 1000; ++i) here_out[i] = i + round; },
+        &helper,
+        [&] {
+          for (int i = 0; i < 1000; ++i) here_out[i] = i + round;
+          // Time for the helper to take its half in every tenth round, however it was woken.
+          if (round % 10 == 0) busy_for(std::chrono::milliseconds(2));
+        },
         [&] {
           helper_id = std::this_thread::get_id();
           for (int i = 0; i < 1000; ++i) helper_out[i] = 2 * i + round;
@@ -29,8 +45,32 @@ TEST(HelperThread, RunsTheOtherHalfOnItsOwnThreadAndJoins) {
     // Both halves are complete when fork_join returns (TSan checks the hand-over).
     ASSERT_EQ(here_out[999], 999 + round);
     ASSERT_EQ(helper_out[999], 1998 + round);
-    ASSERT_NE(helper_id, std::this_thread::get_id());
+    ++(helper_id == std::this_thread::get_id() ? on_caller : on_helper);
   }
+  EXPECT_GT(on_helper, 0);
+  // What the helper had not taken when the caller's half ended, the caller ran.
+  EXPECT_EQ(helper.taken_back(), static_cast<std::uint64_t>(on_caller));
+}
+
+TEST(HelperThread, ATaskTheHelperHasNotTakenRunsOnTheCaller) {
+  // A background helper never polls: it sleeps between tasks, and a caller whose half is empty
+  // is at its wait() long before the helper is woken. Each task still runs exactly once.
+  HelperThread helper("test-late", /*background=*/true);
+  const std::thread::id caller = std::this_thread::get_id();
+  int runs = 0, on_caller = 0;
+  for (int round = 0; round < 2000; ++round) {
+    fork_join(
+        &helper, [] {},
+        [&] {
+          ++runs;
+          on_caller += std::this_thread::get_id() == caller;
+        });
+  }
+  EXPECT_EQ(runs, 2000);
+  EXPECT_GT(helper.taken_back(), 0U);
+  EXPECT_EQ(helper.taken_back(), static_cast<std::uint64_t>(on_caller));
+  // A failure of a task taken back reaches the caller the same way.
+  EXPECT_THROW(fork_join(&helper, [] {}, [] { throw std::runtime_error("late"); }), std::runtime_error);
 }
 
 TEST(HelperThread, WithoutAHelperBothHalvesRunHereInOrder) {
@@ -42,16 +82,25 @@ TEST(HelperThread, WithoutAHelperBothHalvesRunHereInOrder) {
 TEST(HelperThread, FailuresReachTheCallerAndTheHelperStaysUsable) {
   HelperThread helper("test-helper");
   EXPECT_THROW(fork_join(&helper, [] {}, [] { throw std::runtime_error("helper"); }), std::runtime_error);
-  std::atomic<bool> helper_finished{false};
-  // The caller's own failure waits for the helper's half, which uses the caller's state.
-  EXPECT_THROW(fork_join(
-                   &helper, [] { throw std::logic_error("here"); },
-                   [&] {
-                     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-                     helper_finished = true;
-                   }),
-               std::logic_error);
-  EXPECT_TRUE(helper_finished);
+  std::atomic<bool> helper_started{false}, helper_finished{false};
+  // The caller's own failure waits for the helper's half if it has started (it uses the
+  // caller's state); a half not yet started is dropped, as without a helper.
+  for (int round = 0; round < 20; ++round) {
+    helper_started = helper_finished = false;
+    EXPECT_THROW(fork_join(
+                     &helper,
+                     [&] {
+                       if (round % 2 == 0) busy_for(std::chrono::milliseconds(2));
+                       throw std::logic_error("here");
+                     },
+                     [&] {
+                       helper_started = true;
+                       std::this_thread::sleep_for(std::chrono::milliseconds(5));
+                       helper_finished = true;
+                     }),
+                 std::logic_error);
+    EXPECT_EQ(helper_started, helper_finished) << round;
+  }
   int value = 0;
   fork_join(&helper, [] {}, [&] { value = 7; });
   EXPECT_EQ(value, 7);
@@ -120,6 +169,7 @@ TEST(HelperThread, WokenOffTheCallersCpuItStillRunsEveryTaskOnce) {
           [&] {
             ++counts[0];
             here_cpu = sched_getcpu();
+            busy_for(std::chrono::milliseconds(1));  // the helper wakes before the caller would take its task back
           },
           [&] {
             ++counts[1];
@@ -151,13 +201,13 @@ TEST(HelperThread, ForHalvesCoversTheRangeOnceWithOrWithoutAHelper) {
       EXPECT_EQ(visits, std::vector<int>(n, 1)) << "n " << n << (h ? " with" : " without") << " a helper";
     }
   }
-  // The first half here, the second on the helper.
+  // The first half here, the second as one task (on the helper, or taken back by the caller).
   std::vector<std::thread::id> by(10);
   for_halves(&helper, by.size(), [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) by[i] = std::this_thread::get_id();
   });
   for (std::size_t i = 0; i < by.size(); ++i) {
-    EXPECT_EQ(by[i] == std::this_thread::get_id(), i < 5) << i;
+    EXPECT_EQ(by[i], i < 5 ? std::this_thread::get_id() : by[5]) << i;
   }
 }
 
