@@ -31,9 +31,11 @@ set_property(CACHE CMAKE_BUILD_TYPE PROPERTY STRINGS ${_saloam_build_types})
 if(NOT CMAKE_BUILD_TYPE IN_LIST _saloam_build_types)
   message(FATAL_ERROR "CMAKE_BUILD_TYPE '${CMAKE_BUILD_TYPE}' is not one of: ${_saloam_build_types}")
 endif()
+# -g1: functions and line tables, what the sanitizers' stack traces print; -g's variables and
+# types made each of these compiles about 40 % longer (CI builds both trees from scratch).
 foreach(lang C CXX)
-  set(CMAKE_${lang}_FLAGS_ASAN "-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all")
-  set(CMAKE_${lang}_FLAGS_TSAN "-O1 -g -fno-omit-frame-pointer -fsanitize=thread")
+  set(CMAKE_${lang}_FLAGS_ASAN "-O1 -g1 -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all")
+  set(CMAKE_${lang}_FLAGS_TSAN "-O1 -g1 -fno-omit-frame-pointer -fsanitize=thread")
 endforeach()
 set(CMAKE_EXE_LINKER_FLAGS_ASAN "-fsanitize=address,undefined")
 set(CMAKE_SHARED_LINKER_FLAGS_ASAN "-fsanitize=address,undefined")
