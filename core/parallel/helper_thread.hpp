@@ -4,7 +4,7 @@
 // (so the result does not depend on which finishes first: deterministic).
 //
 //   HelperThread helper("saloam-labels2");
-//   fork_join(&helper, [&] { a(); }, [&] { b(); });  // b on the helper, a here; both done after
+//   fork_join(&helper, [&] { a(); }, [&] { b(); });  // a here, b on the helper (here if it is late); both done after
 //   for_halves(&helper, n, [&](std::size_t begin, std::size_t end) { ... });  // a loop in two halves
 //
 // A stage hands its helper tasks in bursts (the ground segmenter one per concentric ring, a
@@ -115,8 +115,8 @@ std::chrono::microseconds helper_spin();
 
 /// Runs `on_helper` on `helper` and `here` on the calling thread, and returns when both are
 /// done (rethrowing the first failure, the caller's own first). Without a helper (nullptr), or
-/// when the helper has not taken it by the end of `here`, `on_helper` runs after `here` on the
-/// calling thread; if `here` throws first, it runs only if the helper had already taken it.
+/// when the helper has not taken it within the polling after `here`, `on_helper` runs after
+/// `here` on the calling thread; if `here` throws, it runs only if the helper had taken it.
 template <typename Here, typename OnHelper>
 void fork_join(HelperThread* helper, Here&& here, OnHelper&& on_helper) {
   if (helper == nullptr) {
