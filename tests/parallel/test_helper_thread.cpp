@@ -48,7 +48,7 @@ TEST(HelperThread, RunsTheOtherHalfOnItsOwnThreadAndJoins) {
     ++(helper_id == std::this_thread::get_id() ? on_caller : on_helper);
   }
   EXPECT_GT(on_helper, 0);
-  // What the helper had not taken when the caller's half ended, the caller ran.
+  // What the helper had not taken within the caller's polling after its half, the caller ran.
   EXPECT_EQ(helper.taken_back(), static_cast<std::uint64_t>(on_caller));
 }
 
