@@ -51,13 +51,18 @@ class Channel {
     if (result != ring::PushResult::kRefused) ring_bell(pushed_bell_);
     return result;
   }
-  /// Waits while the queue is full (lockstep mode only; the consumer must be running).
+  /// Waits while the queue is full (lockstep mode only; the consumer must be running). A wait is
+  /// not a refusal: the counters show no drop.
   void push_wait(T& item) {
+    Swapped<T> carrier;
+    exchange(carrier, item);
     for (;;) {
       const std::uint32_t seen = popped_bell_.load(std::memory_order_acquire);
-      if (try_push(item) != ring::PushResult::kRefused) return;
+      if (ring_.try_push_if_room(std::move(carrier))) break;  // a full ring leaves the carrier alone
       popped_bell_.wait(seen, std::memory_order_acquire);
     }
+    exchange(carrier, item);  // the slot's old buffer
+    ring_bell(pushed_bell_);
   }
   /// No more items: a consumer waiting in pop_wait returns false once the queue is empty.
   void close() {

@@ -72,8 +72,14 @@ class SpscRing {
   SpscRing& operator=(const SpscRing&) = delete;
 
   /// Producer thread only.
-  PushResult try_push(const T& item) { return push_impl(item); }
-  PushResult try_push(T&& item) { return push_impl(std::move(item)); }
+  PushResult try_push(const T& item) { return push_impl(item, false); }
+  PushResult try_push(T&& item) { return push_impl(std::move(item), false); }
+  /// Producer thread only, for a producer that waits for room and tries again (a lossless
+  /// hand-over): stores the item if its slot is free and returns true; otherwise leaves the ring
+  /// and its counters alone (nothing is refused or dropped, whatever the policy) and `item`
+  /// unchanged.
+  bool try_push_if_room(const T& item) { return push_impl(item, true) != PushResult::kRefused; }
+  bool try_push_if_room(T&& item) { return push_impl(std::move(item), true) != PushResult::kRefused; }
 
   /// Consumer thread only: moves the oldest queued item into `out`; false when empty.
   bool try_pop(T& out) {
@@ -163,14 +169,17 @@ class SpscRing {
     return capacity;
   }
 
+  // `retrying`: the producer waits for room and tries again, so a full ring neither refuses
+  // (counts) the item nor drops the oldest, whatever the policy: the item is only delayed.
   template <typename U>
-  PushResult push_impl(U&& item) {
+  PushResult push_impl(U&& item, bool retrying) {
     const std::uint64_t pos = head_.position.load(std::memory_order_relaxed);
     Slot& slot = slots_[pos & mask_];
     std::uint64_t state = slot.state.load(std::memory_order_acquire);
     PushResult result = PushResult::kStored;
     while (state != free_state(pos)) {
       // The slot holds position pos - capacity, unread (or being read).
+      if (retrying) return PushResult::kRefused;
       if (policy_ == FullPolicy::kDropNewest || state == kReading) {
         bump(head_.dropped_newest);
         return PushResult::kRefused;

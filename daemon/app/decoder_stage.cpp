@@ -46,7 +46,7 @@ void DecoderStage::emit(Scan&& scan) {
                   static_cast<std::int64_t>(counters_->time_jump.load(std::memory_order_relaxed)));
   }
   if (config_.lossless) {
-    while (scans_->try_push(std::move(scan)) == ring::PushResult::kRefused) {
+    while (!scans_->try_push_if_room(std::move(scan))) {
       if (stop_.stop_requested()) return;
       control_->beat(stop_, *events_);
       consumer_->ring();

@@ -30,7 +30,7 @@ std::optional<std::string> Receiver::error() const {
 }
 
 bool Receiver::push_lossless(std::stop_token stop, const velodyne::RawPacket& packet) {
-  while (ring_->try_push(packet) == ring::PushResult::kRefused) {
+  while (!ring_->try_push_if_room(packet)) {
     if (stop.stop_requested()) return false;
     control_->beat(stop, *events_);  // waiting for the decoder is not a stall of this loop
     consumer_->ring();

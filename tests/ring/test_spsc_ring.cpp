@@ -76,6 +76,25 @@ TEST(SpscRing, DropNewestRefusesWhenFullAndKeepsTheQueue) {
   EXPECT_EQ(drain(ring), (std::vector<int>{7}));
 }
 
+TEST(SpscRing, TryPushIfRoomNeitherRefusesNorDrops) {
+  for (const FullPolicy policy : {FullPolicy::kDropNewest, FullPolicy::kDropOldest}) {
+    SpscRing<int> ring(2, policy);
+    EXPECT_TRUE(ring.try_push_if_room(0));
+    EXPECT_TRUE(ring.try_push_if_room(1));
+    EXPECT_FALSE(ring.try_push_if_room(2));  // full: not stored, the queue untouched
+    EXPECT_FALSE(ring.try_push_if_room(3));
+    const RingCounters full = ring.counters();
+    EXPECT_EQ(full.pushed, 2u);
+    EXPECT_EQ(full.dropped_newest, 0u);
+    EXPECT_EQ(full.dropped_oldest, 0u);
+    int out = -1;
+    ASSERT_TRUE(ring.try_pop(out));
+    EXPECT_EQ(out, 0);
+    EXPECT_TRUE(ring.try_push_if_room(2));  // room again
+    EXPECT_EQ(drain(ring), (std::vector<int>{1, 2}));
+  }
+}
+
 TEST(SpscRing, DropOldestKeepsTheFreshestItems) {
   SpscRing<int> ring(4, FullPolicy::kDropOldest);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(ring.try_push(i), PushResult::kStored);

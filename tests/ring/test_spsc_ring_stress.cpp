@@ -51,7 +51,7 @@ struct Outcome {
   RingCounters counters;
 };
 
-// `retry`: the producer re-pushes a refused item until it is stored (lossless use).
+// `retry`: the producer waits for room (try_push_if_room) until the item is stored (lossless use).
 // `slow_every`: the consumer dawdles every that many items, so that the ring fills up.
 Outcome run(FullPolicy policy, std::size_t capacity, bool retry, std::uint64_t slow_every) {
   SpscRing<Item> ring(capacity, policy);
@@ -88,12 +88,11 @@ Outcome run(FullPolicy policy, std::size_t capacity, bool retry, std::uint64_t s
 
   for (std::uint64_t seq = 0; seq < kItems; ++seq) {
     const Item item = Item::make(seq);
-    PushResult result = ring.try_push(item);
-    while (retry && result == PushResult::kRefused) {
-      std::this_thread::yield();
-      result = ring.try_push(item);
+    if (retry) {
+      while (!ring.try_push_if_room(item)) std::this_thread::yield();
+    } else if (ring.try_push(item) == PushResult::kRefused) {
+      out.refused[seq] = 1;
     }
-    if (result == PushResult::kRefused) out.refused[seq] = 1;
   }
   producer_done.store(true, std::memory_order_release);
   consumer.join();
@@ -101,8 +100,7 @@ Outcome run(FullPolicy policy, std::size_t capacity, bool retry, std::uint64_t s
   return out;
 }
 
-// `retried`: refused pushes were repeated, so dropped_newest counts attempts, not items.
-void expect_every_item_accounted(const Outcome& out, bool retried = false) {
+void expect_every_item_accounted(const Outcome& out) {
   EXPECT_EQ(out.torn, 0u);
   EXPECT_EQ(out.out_of_order, 0u);
   std::uint64_t refused = 0;
@@ -113,25 +111,29 @@ void expect_every_item_accounted(const Outcome& out, bool retried = false) {
     missing += (out.received[seq] + out.refused[seq] == 0) ? 1 : 0;
   }
   const RingCounters& c = out.counters;
-  if (!retried) {
-    EXPECT_EQ(c.dropped_newest, refused);
-  }
+  EXPECT_EQ(c.dropped_newest, refused);
   EXPECT_EQ(c.dropped_oldest, missing) << "items neither refused nor delivered must be counted as dropped_oldest";
   EXPECT_EQ(c.popped, out.received_count);
   EXPECT_EQ(c.pushed, c.popped + c.dropped_oldest);
-  if (!retried) {
-    EXPECT_EQ(c.pushed + c.dropped_newest, kItems);
-  }
+  EXPECT_EQ(c.pushed + c.dropped_newest, kItems);
 }
 
-TEST(SpscRingStress, LosslessWhenTheProducerRetries) {
+// A producer that waits for room loses nothing and counts nothing as dropped, whatever the
+// ring's policy: a wait is not a refusal (the lockstep pipeline's drop counts rely on it).
+void expect_lossless(FullPolicy policy) {
   // 1024 slots: still ~300 wrap-arounds, and a producer that must wait for the consumer does
   // so ~300 times rather than ~5000 (each wait can cost a time slice on a loaded machine).
-  const Outcome out = run(FullPolicy::kDropNewest, 1024, /*retry=*/true, /*slow_every=*/0);
-  expect_every_item_accounted(out, /*retried=*/true);
+  const Outcome out = run(policy, 1024, /*retry=*/true, /*slow_every=*/0);
+  expect_every_item_accounted(out);
   EXPECT_EQ(out.received_count, kItems);
   EXPECT_EQ(out.counters.pushed, kItems);
+  EXPECT_EQ(out.counters.dropped_newest, 0u);
+  EXPECT_EQ(out.counters.dropped_oldest, 0u);
 }
+
+TEST(SpscRingStress, LosslessWhenTheProducerWaitsForRoom) { expect_lossless(FullPolicy::kDropNewest); }
+
+TEST(SpscRingStress, WaitingForRoomNeverDropsTheOldest) { expect_lossless(FullPolicy::kDropOldest); }
 
 TEST(SpscRingStress, DropNewestCountsEveryLoss) {
   const Outcome out = run(FullPolicy::kDropNewest, 16, /*retry=*/false, /*slow_every=*/1000);
