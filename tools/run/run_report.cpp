@@ -157,7 +157,7 @@ void RunReport::write(const std::filesystem::path& dir, const std::optional<Eige
   json["mapped"] = reports_.size();
   json["wall_s"] = summary.wall_s;
   json["scans_per_s"] = scans_per_s;
-  json["rss_at_500_kb"] = summary.rss_at_500_kb;
+  if (summary.rss_at_500_kb > 0) json["rss_at_500_kb"] = summary.rss_at_500_kb;  // absent: fewer than 500 scans
   json["rss_end_kb"] = summary.rss_end_kb;
   json["map_points"] = summary.map_points;
   if (summary.have_truth) json["ghost_points"] = summary.ghost_points;
@@ -204,12 +204,13 @@ void RunReport::write(const std::filesystem::path& dir, const std::optional<Eige
     json["stages_ms"][name] = {{"mean", s.mean}, {"p50", s.p50}, {"p95", s.p95}, {"max", s.max}};
     std::printf("  %-16s %8.2f %8.2f %8.2f %8.2f\n", name.c_str(), s.mean, s.p50, s.p95, s.max);
   }
-  std::printf("  RSS: %.1f MiB at scan 500, %.1f MiB at the end", summary.rss_at_500_kb / 1024.0,
-              summary.rss_end_kb / 1024.0);
   if (summary.rss_at_500_kb > 0) {
     const double growth = 100.0 * (static_cast<double>(summary.rss_end_kb) / static_cast<double>(summary.rss_at_500_kb) - 1.0);
     json["rss_growth_percent"] = growth;
-    std::printf(" (%+.1f %%)", growth);
+    std::printf("  RSS: %.1f MiB at scan 500, %.1f MiB at the end (%+.1f %%)", summary.rss_at_500_kb / 1024.0,
+                summary.rss_end_kb / 1024.0, growth);
+  } else {
+    std::printf("  RSS: %.1f MiB at the end (the growth is measured from scan 500)", summary.rss_end_kb / 1024.0);
   }
   std::printf("\n  map: %zu points", summary.map_points);
   if (summary.have_truth) std::printf(", %zu ghost points of moving objects", summary.ghost_points);

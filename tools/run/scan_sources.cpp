@@ -171,9 +171,9 @@ bool PcapScans::next(pipeline::ScanInput& input) {
 }
 
 std::string PcapScans::describe() const {
-  return fmt::format("capture {} ({}, {}), {}{}", config_.pcap.string(), config_.model,
+  return fmt::format("capture {} ({}, {}){}{}", config_.pcap.string(), config_.model,
                      config_.calibration.filename().string(),
-                     config_.labels.empty() ? "no labels" : "labels from " + config_.labels.filename().string(),
+                     config_.labels.empty() ? "" : ", labels from " + config_.labels.filename().string(),
                      config_.truth.empty() ? "" : ", ground truth from " + config_.truth.filename().string());
 }
 
