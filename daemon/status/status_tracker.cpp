@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "core/pose/pose_estimate.hpp"
 
@@ -11,6 +13,9 @@ namespace saloam::status {
 udp_pose::StatusReport StatusTracker::report(const StatusSample& s, bool periodic) {
   udp_pose::StatusReport r;
   r.host_stamp_ns = s.host_stamp_ns;
+  // No pose's latency in the window (none published, or a lossless replay, which does not
+  // measure it): NaN, not a latency of 0.
+  r.latency_p50_ms = r.latency_p99_ms = std::numeric_limits<float>::quiet_NaN();
   const StatusSample* base = windows_ > 0 ? &window_[0] : nullptr;
   if (base != nullptr && s.monotonic_ns - base->monotonic_ns < period_ns_ / 2 && windows_ > 1) base = &window_[1];
   if (base != nullptr && s.monotonic_ns > base->monotonic_ns) {
@@ -18,8 +23,10 @@ udp_pose::StatusReport StatusTracker::report(const StatusSample& s, bool periodi
     r.packets_per_s = static_cast<float>(static_cast<double>(s.packets_total - base->packets_total) / period_s);
     r.scans_per_s = static_cast<float>(static_cast<double>(s.scans_total - base->scans_total) / period_s);
     const LatencySnapshot period = s.latency.since(base->latency);
-    r.latency_p50_ms = static_cast<float>(period.quantile_us(0.50) * 1e-3);
-    r.latency_p99_ms = static_cast<float>(period.quantile_us(0.99) * 1e-3);
+    if (period.total() > 0) {
+      r.latency_p50_ms = static_cast<float>(period.quantile_us(0.50) * 1e-3);
+      r.latency_p99_ms = static_cast<float>(period.quantile_us(0.99) * 1e-3);
+    }
   }
   r.drops = s.drops;
   r.packets_total = s.packets_total;
@@ -57,6 +64,12 @@ bool StatusTracker::changed(const StatusSample& s) const {
   return false;
 }
 
+namespace {
+
+std::string milliseconds(float ms) { return std::isnan(ms) ? "n/a" : fmt::format("{:.1f} ms", ms); }
+
+}  // namespace
+
 std::string describe(const udp_pose::StatusReport& r) {
   std::string drops;
   for (std::size_t i = 0; i < r.drops.size(); ++i) {
@@ -65,9 +78,10 @@ std::string describe(const udp_pose::StatusReport& r) {
                          r.drops[i]);
   }
   return fmt::format(
-      "sensor {}, {:.0f} pkt/s, {:.1f} scans/s, latency p50 {:.1f} ms p99 {:.1f} ms, poses {}, pose status 0x{:02x}, "
+      "sensor {}, {:.0f} pkt/s, {:.1f} scans/s, latency p50 {} p99 {}, poses {}, pose status 0x{:02x}, "
       "degenerate axes 0x{:02x}, labels {}, CAN {} ({} sent, {} dropped), UDP {} sent, {} dropped, drops: {}",
-      r.sensor_present ? "present" : "LOST", r.packets_per_s, r.scans_per_s, r.latency_p50_ms, r.latency_p99_ms,
+      r.sensor_present ? "present" : "LOST", r.packets_per_s, r.scans_per_s, milliseconds(r.latency_p50_ms),
+      milliseconds(r.latency_p99_ms),
       r.poses_total, r.pose_status, r.degenerate_axes, udp_pose::to_string(r.label_source),
       r.can_open ? "open" : "closed", r.can_frames_sent, r.can_frames_dropped, r.udp_datagrams_sent,
       r.udp_datagrams_dropped, drops.empty() ? "none" : drops);
@@ -75,7 +89,7 @@ std::string describe(const udp_pose::StatusReport& r) {
 
 std::string short_status(const udp_pose::StatusReport& r) {
   if (!r.sensor_present) return fmt::format("sensor lost; {} poses published", r.poses_total);
-  return fmt::format("{:.1f} scans/s, latency p99 {:.1f} ms, {} poses{}", r.scans_per_s, r.latency_p99_ms,
+  return fmt::format("{:.1f} scans/s, latency p99 {}, {} poses{}", r.scans_per_s, milliseconds(r.latency_p99_ms),
                      r.poses_total, (r.pose_status & kPoseValid) ? "" : " (no valid pose)");
 }
 

@@ -31,8 +31,8 @@ struct StatusReport {
   std::int64_t host_stamp_ns = 0;      ///< CLOCK_REALTIME when the report was made
   float packets_per_s = 0.0F;          ///< LiDAR packets received per second
   float scans_per_s = 0.0F;            ///< scans assembled per second
-  float latency_p50_ms = 0.0F;         ///< last packet of a scan -> pose published, median, ms
-  float latency_p99_ms = 0.0F;         ///< same, 99th percentile, ms
+  float latency_p50_ms = 0.0F;         ///< last packet of a scan -> pose published, median, ms; NaN: none measured
+  float latency_p99_ms = 0.0F;         ///< same, 99th percentile, ms; NaN: none measured
   std::array<std::uint64_t, kStageCount> drops{};  ///< cumulative drops per Stage
   std::uint64_t packets_total = 0;
   std::uint64_t scans_total = 0;

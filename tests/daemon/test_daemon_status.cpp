@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -124,6 +125,23 @@ TEST(StatusTracker, ChangesWorthAnImmediateReport) {
   (void)tracker.report(dropping, false);
   dropping.drops[2] = 5;
   EXPECT_FALSE(tracker.changed(dropping));  // and keeps dropping: the periodic report says so
+}
+
+TEST(StatusTracker, LatencyIsNotANumberWhenNoPoseWasMeasured) {
+  StatusTracker tracker(1000 * kMs);
+  const auto first = tracker.report(sample_at(0, 0, 0), true);
+  EXPECT_TRUE(std::isnan(first.latency_p99_ms));  // no window yet
+  auto r = tracker.report(sample_at(1000, 3472, 10), true);  // a window without poses
+  EXPECT_TRUE(std::isnan(r.latency_p50_ms));
+  EXPECT_TRUE(std::isnan(r.latency_p99_ms));
+  EXPECT_NE(describe(r).find("latency p50 n/a p99 n/a"), std::string::npos) << describe(r);
+  StatusSample measured = sample_at(2000, 6944, 20);
+  LatencyHistogram histogram;
+  histogram.record_ns(20'000'000);
+  histogram.snapshot(measured.latency);
+  r = tracker.report(measured, true);
+  EXPECT_NEAR(r.latency_p99_ms, 20.0F, 20.0F / 32.0F);  // the bucket's upper edge
+  EXPECT_NE(describe(r).find("p99 20."), std::string::npos) << describe(r);
 }
 
 TEST(StatusTracker, DescribesTheReport) {
