@@ -50,7 +50,12 @@ void Receiver::run(std::stop_token stop) {
       const source::ReadResult result = source_->read(packet, config_.read_timeout);
       if (udp_ != nullptr) kernel_drops_.store(udp_->stats().kernel_drops, std::memory_order_relaxed);
       if (result == source::ReadResult::kEnd) {
-        events_->push(logging::EventCode::kSourceEnded, static_cast<std::int64_t>(delivered));
+        const std::string cut_short = source_->cut_short();
+        if (cut_short.empty()) {
+          events_->push(logging::EventCode::kSourceEnded, static_cast<std::int64_t>(delivered));
+        } else {
+          events_->push(logging::EventCode::kSourceCutShort, static_cast<std::int64_t>(delivered), 0, cut_short);
+        }
         break;
       }
       if (result != source::ReadResult::kPacket) continue;

@@ -30,6 +30,12 @@ FormattedEvent format_event(const Event& e, std::string_view thread) {
       return {warn, fmt::format("{}: scan {} has no labels, using geometric features: {}", thread, e.a, text), true};
     case EventCode::kSourceEnded:
       return {info, fmt::format("{}: end of the capture after {} packets", thread, e.a), false};
+    case EventCode::kSourceCutShort:
+      return {warn,
+              fmt::format("{}: end of the capture after {} packets: it is cut short at {} (nothing after it can be "
+                          "read; the packets before it are processed)",
+                          thread, e.a, text),
+              false};
     case EventCode::kSourceError:
       return {err, fmt::format("{}: packet source failed: {}", thread, text), false};
     case EventCode::kStallInjected:

@@ -22,6 +22,7 @@ enum class EventCode : std::uint16_t {
   kPipelineFull,       ///< a: scans dropped so far (odometry behind)
   kLabelError,         ///< a: scan sequence; text: what the label source said
   kSourceEnded,        ///< a: packets delivered
+  kSourceCutShort,     ///< the capture ends in a record that cannot be read; a: packets delivered, text: frame and reason
   kSourceError,        ///< text: the source's message
   kStallInjected,      ///< text: the stage (debug.stall_stage)
   kCount

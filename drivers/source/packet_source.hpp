@@ -41,6 +41,9 @@ class PacketSource {
   virtual ReadResult read(velodyne::RawPacket& packet, std::chrono::milliseconds timeout) = 0;
   /// "pcap FILE" / "udp ADDR:PORT", for logs.
   virtual std::string describe() const = 0;
+  /// Once read() has returned kEnd: why the source ended before its end ("frame N: reason",
+  /// for a pcap whose records cannot be read past frame N), or empty when it ended cleanly.
+  virtual std::string cut_short() const { return {}; }
 };
 
 }  // namespace saloam::source

@@ -46,6 +46,7 @@ std::string summarize(const PcapStats& stats) {
   if (stats.oversize != 0) out += fmt::format(", {} oversize", stats.oversize);
   if (stats.ip_length_mismatch != 0) out += fmt::format(", {} with an overstated IPv4 length", stats.ip_length_mismatch);
   if (stats.passes > 1) out += fmt::format(", {} passes", stats.passes);
+  if (!stats.cut_short.empty()) out += fmt::format("; cut short at {}", stats.cut_short);
   return out;
 }
 
@@ -111,7 +112,11 @@ bool PcapSource::next_datagram() {
     const int rc = pcap_next_ex(handle_, &header, &data);
     if (rc == PCAP_ERROR_BREAK) return false;  // end of file
     if (rc != 1) {
-      throw SourceError(fmt::format("{}: frame {}: {}", config_.path.string(), frame_in_file_ + 1, pcap_geterr(handle_)));
+      // Typically a capture cut off while it was written (the last record is short). libpcap
+      // cannot resynchronise after a bad record, so the capture ends here; what came before
+      // it stands.
+      stats_.cut_short = fmt::format("frame {}: {}", frame_in_file_ + 1, pcap_geterr(handle_));
+      return false;
     }
     ++frame_in_file_;
     ++stats_.frames;

@@ -42,6 +42,9 @@ struct PcapStats {
   std::uint64_t passes = 0;                               ///< completed passes over the file
   std::uint64_t oversize = 0;                             ///< delivered payloads longer than kPacketBytes
   std::uint64_t ip_length_mismatch = 0;                   ///< UDP frames whose IPv4 total length overstated the frame
+  /// Empty, or "frame N: libpcap's reason" for a file that cannot be read past frame N - 1
+  /// (cut off in the middle of a record, or a corrupt record header): the capture ends there.
+  std::string cut_short;
 };
 
 /// A datagram as found in the capture, valid until the next read.
@@ -54,7 +57,9 @@ struct CapturedDatagram {
 class PcapSource final : public PacketSource {
  public:
   /// Opens the file and compiles the filter. Throws SourceError naming the file (not a
-  /// capture, unsupported link type with its DLT, bad filter expression).
+  /// capture, unsupported link type with its DLT, bad filter expression). A record that
+  /// cannot be read later ends the capture there, with the frame and the reason in
+  /// stats().cut_short: the packets before it are delivered.
   PcapSource(PcapSourceConfig config, velodyne::PacketCounters& counters, Clock& clock = steady_clock());
   ~PcapSource() override;
   PcapSource(const PcapSource&) = delete;
@@ -64,6 +69,7 @@ class PcapSource final : public PacketSource {
   /// The same, without copying: the whole UDP payload, however long (saloam-replay).
   ReadResult read_datagram(CapturedDatagram& out, std::chrono::milliseconds timeout);
   std::string describe() const override;
+  std::string cut_short() const override { return stats_.cut_short; }
 
   int link_type() const { return link_type_; }
   const std::string& filter_expression() const { return filter_expression_; }
@@ -72,7 +78,8 @@ class PcapSource final : public PacketSource {
  private:
   void open();
   void close();
-  // Reads frames until one passes the filter; false at the end of the file.
+  // Reads frames until one passes the filter; false at the end of the file, or where a frame
+  // cannot be read (stats_.cut_short says why: libpcap cannot go on past it).
   bool next_datagram();
   // Loop mode: reopens the file; false when looping cannot continue.
   bool start_next_pass();

@@ -201,5 +201,22 @@ TEST_F(SimulatedDrive, RefusesASidecarThatDoesNotFit) {
   EXPECT_NE(c.output.find("cut.labels"), std::string::npos) << c.output;
 }
 
+// A capture cut off in the middle of a record (a recorder killed, a disk full): the scans before
+// the cut are run and written, and the run warns naming the file and the frame.
+TEST_F(SimulatedDrive, RunsACaptureCutShortUpToTheCut) {
+  ASSERT_EQ(sim_.status, 0) << sim_.output;
+  const auto cut = dir_ / "cut_short.pcap";
+  std::filesystem::copy_file(dir_ / "drive.pcap", cut);
+  std::filesystem::resize_file(cut, std::filesystem::file_size(cut) / 2 + 700);  // mid-record, most likely
+  Command c;
+  const auto out = run_pipeline("cut_short", "--mode geometric --labels none --map-format none", &c, "cut_short");
+  EXPECT_NE(c.output.find("warning: " + cut.string() + ": the capture is cut short at frame "), std::string::npos)
+      << c.output;
+  const auto poses = trajectory::read_tum(out / "poses.tum");
+  EXPECT_GE(poses.size(), 10U);  // half of a 3 s drive: about 15 scans
+  EXPECT_LE(poses.size(), 16U);
+  EXPECT_NE(summary(out).value("input_warning", "").find("cut short at frame"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace saloam

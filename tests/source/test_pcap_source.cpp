@@ -310,14 +310,30 @@ TEST(PcapSourceBadInput, TruncatedFileDeliversWhatItHasThenNamesTheFrame) {
   PcapSource source({.path = path}, counters);
   velodyne::RawPacket packet;
   for (int i = 0; i < 5; ++i) ASSERT_EQ(source.read(packet, kTimeout), ReadResult::kPacket);
-  try {
-    source.read(packet, kTimeout);
-    FAIL() << "expected SourceError";
-  } catch (const SourceError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(path.string() + ": frame 6: "), std::string::npos) << what;
-    EXPECT_NE(what.find("truncated"), std::string::npos) << what;
+  EXPECT_TRUE(source.cut_short().empty()) << "not before the end";
+  // The capture ends at the short record: an end, not an error, so that what came before stands.
+  EXPECT_EQ(source.read(packet, kTimeout), ReadResult::kEnd);
+  EXPECT_EQ(source.read(packet, kTimeout), ReadResult::kEnd);
+  const std::string why = source.cut_short();
+  EXPECT_EQ(why.rfind("frame 6: ", 0), 0U) << why;
+  EXPECT_NE(why.find("truncated"), std::string::npos) << why;
+  EXPECT_EQ(source.stats().delivered, 5U);
+  expect_accounted(counters, source.stats());
+  EXPECT_NE(summarize(source.stats()).find("cut short at frame 6: "), std::string::npos) << summarize(source.stats());
+}
+
+TEST(PcapSourceBadInput, ACleanEndIsNotCutShort) {
+  ScratchDir dir;
+  const auto path = dir / "whole.pcap";
+  {
+    PcapWriter writer(path);
+    write_data_packets(writer, 3);
+    writer.close();
   }
+  velodyne::PacketCounters counters;
+  PcapSource source({.path = path}, counters);
+  EXPECT_EQ(read_all(source).size(), 3U);
+  EXPECT_TRUE(source.cut_short().empty()) << source.cut_short();
 }
 
 TEST(PcapSourceBadInput, UnknownLinkTypeNamesFileAndDlt) {
@@ -346,6 +362,7 @@ TEST(PcapSourceBadInput, CorruptedCapturesNeverCrashAndStayAccounted) {
   std::mt19937_64 rng(2024);
   std::uniform_int_distribution<std::size_t> position(24, original.size() - 1);
   int errors = 0;
+  int cut_short = 0;
   for (int trial = 0; trial < 300; ++trial) {
     Bytes bytes = original;
     const int flips = 1 + trial % 8;
@@ -360,12 +377,14 @@ TEST(PcapSourceBadInput, CorruptedCapturesNeverCrashAndStayAccounted) {
         ASSERT_LE(packet.size, 65535u);
       }
       expect_accounted(counters, source.stats());
+      if (!source.cut_short().empty()) ++cut_short;
     } catch (const SourceError& e) {
       ++errors;
       EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos);
     }
   }
   RecordProperty("trials_with_errors", errors);
+  RecordProperty("trials_cut_short", cut_short);
 }
 
 }  // namespace

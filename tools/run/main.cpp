@@ -234,6 +234,8 @@ int run_all(const Options& given) {
   summary.rss_end_kb = run::resident_kb();
   summary.stats = pipeline.stats();
   summary.have_truth = have_truth;
+  summary.input_warning = source->warning();
+  if (!summary.input_warning.empty()) std::fprintf(stderr, "saloam-run: warning: %s\n", summary.input_warning.c_str());
   summary.ghost_points = pipeline.mapping().ghost_points();
   const auto points = saloam::map::collect_points(pipeline.mapping().map());
   summary.map_points = points.size();

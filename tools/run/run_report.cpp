@@ -153,6 +153,7 @@ void RunReport::write(const std::filesystem::path& dir, const std::optional<Eige
   nlohmann::json json;
   json["input"] = summary.input;
   json["mode"] = summary.mode;
+  if (!summary.input_warning.empty()) json["input_warning"] = summary.input_warning;
   json["scans"] = results_.size();
   json["mapped"] = reports_.size();
   json["wall_s"] = summary.wall_s;

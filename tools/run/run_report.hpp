@@ -26,6 +26,7 @@ double process_cpu_s();
 struct RunSummary {
   std::string input;             ///< what was run
   std::string mode;              ///< semantic / geometric, labels, pipeline mode
+  std::string input_warning;     ///< ScanSource::warning(): empty, or what was wrong with the input
   double wall_s = 0.0;           ///< first push to last result
   std::uint64_t rss_at_500_kb = 0;  ///< RSS when the 500th result came (0 if fewer scans)
   std::uint64_t rss_end_kb = 0;

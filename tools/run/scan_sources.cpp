@@ -177,4 +177,11 @@ std::string PcapScans::describe() const {
                      config_.truth.empty() ? "" : ", ground truth from " + config_.truth.filename().string());
 }
 
+std::string PcapScans::warning() const {
+  const std::string& cut_short = pcap_.stats().cut_short;
+  if (cut_short.empty()) return {};
+  return fmt::format("{}: the capture is cut short at {}; nothing after it can be read, the scans before it were run",
+                     config_.pcap.string(), cut_short);
+}
+
 }  // namespace saloam::run

@@ -29,6 +29,8 @@ class ScanSource {
   /// Scans to expect, 0 if unknown (for the progress line).
   virtual std::size_t expected_scans() const = 0;
   virtual std::string describe() const = 0;
+  /// At the end: what the user must know about the input (a capture cut short), or empty.
+  virtual std::string warning() const { return {}; }
 };
 
 enum class KittiLabels { kGroundTruth, kNone };
@@ -82,6 +84,7 @@ class PcapScans final : public ScanSource {
   bool next(pipeline::ScanInput& input) override;
   std::size_t expected_scans() const override { return 0; }
   std::string describe() const override;
+  std::string warning() const override;
   const velodyne::PacketCounters& counters() const { return counters_; }
 
  private:
