@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   auto* pcap_opt = app.add_option("--pcap", pcap.pcap, "Velodyne capture (.pcap/.pcapng), decoded scan by scan")
                        ->check(CLI::ExistingFile)
                        ->excludes(bin);
-  app.add_option("--out", out, "output: .label file (one KITTI scan) or existing directory")->required();
+  app.add_option("--out", out, "output: .label file (one KITTI scan), existing directory (KITTI scans), or directory, made if missing (--pcap)")->required();
   app.add_option("--truth", kitti.truths, "SemanticKITTI ground truth, one .label per --bin")
       ->check(CLI::ExistingFile)
       ->needs(bin);

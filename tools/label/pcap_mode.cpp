@@ -21,7 +21,11 @@ namespace saloam::label_tool {
 namespace fs = std::filesystem;
 
 int run_pcap(const PcapOptions& o, const labeller::LabellerConfig& config) {
-  if (!fs::is_directory(o.out)) throw std::runtime_error(fmt::format("--out '{}' is not an existing directory", o.out));
+  // One file per scan: --out is always a folder here, made if it is missing.
+  if (fs::exists(o.out) && !fs::is_directory(o.out)) {
+    throw std::runtime_error(fmt::format("--out '{}' is not a directory (a capture gives one .label file per scan)", o.out));
+  }
+  fs::create_directories(o.out);
   const velodyne::Model model = velodyne::parse_model(o.model);
   const velodyne::ReturnMode mode = velodyne::parse_return_mode(o.return_mode);
   const velodyne::Calibration calibration = velodyne::load_calibration(o.calibration);
