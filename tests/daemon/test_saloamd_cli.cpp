@@ -86,5 +86,19 @@ TEST(SaloamdCli, AnAddressThatCannotBeBoundIsARuntimeErrorNamingIt) {
   EXPECT_NE(run.err.find("192.0.2.1"), std::string::npos) << run.err;
 }
 
+// Packets of another sensor than the configured one are counted and skipped, and the warning
+// says that none decoded and points at sensor.model (a real HDL-32E capture read as an HDL-64E).
+TEST(SaloamdCli, AnotherSensorsPacketsPointAtTheModel) {
+  SALOAM_REQUIRE_DATA(capture, "pcap_hdl32e_veloview/monterey-first-100-packets.pcap");
+  const auto folder = test_folder("cli-other-sensor-input");
+  const auto config = folder / "saloamd.yaml";
+  std::ofstream(config) << "can:\n  enabled: false\nudp:\n  destination: \"127.0.0.1\"\n  pose_port: " << free_udp_port()
+                        << "\n  status_port: " << free_udp_port() << "\n";
+  const auto run = saloamd({"--config", config.string(), "--pcap", capture.string(), "--rate", "max"}, "other-sensor");
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.err.find("bad bank id 2702"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("none decoded as hdl64e-s2: is sensor.model the sensor's?"), std::string::npos) << run.err;
+}
+
 }  // namespace
 }  // namespace saloam::test
