@@ -90,14 +90,26 @@ TEST(PacketPump, CountsEveryPacketTheFullRingLoses) {
   }
 }
 
+// A capture's packets, then a failure (a pcap cut short only ends: PcapSource's tests).
+class FailingSource final : public PacketSource {
+ public:
+  FailingSource(PacketSource& inner, int packets) : inner_(inner), left_(packets) {}
+  ReadResult read(velodyne::RawPacket& packet, std::chrono::milliseconds timeout) override {
+    if (left_-- == 0) throw SourceError("pump.pcap: frame 10: the disk went away");
+    return inner_.read(packet, timeout);
+  }
+  std::string describe() const override { return "failing " + inner_.describe(); }
+
+ private:
+  PacketSource& inner_;
+  int left_;
+};
+
 TEST(PacketPump, HandsTheSourceErrorToTheConsumer) {
   test::ScratchDir dir;
-  const auto path = write_capture(dir, 10);
-  auto bytes = test::read_bytes(path);
-  bytes.resize(bytes.size() - 100);  // cut the last frame
-  test::write_bytes(path, bytes);
   velodyne::PacketCounters counters;
-  PcapSource source({.path = path}, counters);
+  PcapSource capture({.path = write_capture(dir, 10)}, counters);
+  FailingSource source(capture, 9);
   PacketRing ring(64);
   PacketPump pump(source, ring, counters);
   pump.start();
