@@ -13,6 +13,7 @@ saloam_add_test(test_daemon_status SOURCES test_daemon_status.cpp LIBS saloam_st
 saloam_add_test(test_daemon_supervisor SOURCES test_daemon_supervisor.cpp LIBS saloam_supervisor LABELS asan)
 saloam_add_test(test_daemon_logging SOURCES test_daemon_logging.cpp LIBS saloam_logging LABELS asan tsan)
 saloam_add_test(test_daemon_app_parts SOURCES test_daemon_app_parts.cpp LIBS saloam_app LABELS asan tsan)
+saloam_add_test(test_receiver SOURCES test_receiver.cpp LIBS saloam_app LABELS tsan)
 # Not under the sanitizers: a sanitizer build never locks (its shadow memory is too large).
 saloam_add_test(test_memory_lock SOURCES test_memory_lock.cpp LIBS saloam_app)
 saloam_add_test(test_saloamd_cli SOURCES test_saloamd_cli.cpp DEPENDS saloamd TIMEOUT 120)
