@@ -214,7 +214,8 @@ TEST(Receiver, HandsTheSourceErrorToTheDaemon) {
   EXPECT_EQ(rig.consume().size(), 9U);
   ASSERT_TRUE(receiver.error().has_value());
   EXPECT_NE(receiver.error()->find("frame 10"), std::string::npos) << *receiver.error();
-  const logging::Event* failed = find_event(rig.drain_events(), logging::EventCode::kSourceError);
+  const auto events = rig.drain_events();
+  const logging::Event* failed = find_event(events, logging::EventCode::kSourceError);
   ASSERT_NE(failed, nullptr);
   EXPECT_NE(std::string(failed->text_view()).find("the disk went away"), std::string::npos);
 }
