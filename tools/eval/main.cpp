@@ -19,6 +19,7 @@
 #include "core/trajectory/tum_io.hpp"
 #include "tools/eval/plot.hpp"
 #include "tools/eval/report.hpp"
+#include "tools/cli/number_checks.hpp"
 
 namespace {
 
@@ -117,7 +118,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "index", "time"}))
       ->capture_default_str();
   app.add_option("--t-max-diff", config.association.max_time_diff_s, "largest stamp difference for a pair, s")
-      ->check(CLI::PositiveNumber)
+      ->check(saloam::cli::positive_number())
       ->capture_default_str();
   app.add_option("--t-offset", config.association.est_time_offset_s, "added to the estimate's stamps, s")
       ->capture_default_str();
@@ -127,14 +128,14 @@ int main(int argc, char** argv) {
   app.add_option("--n-to-align", config.align_first_n, "fit the alignment on the first N poses (0: all)")
       ->capture_default_str();
   app.add_option("--rpe-delta", config.rpe.delta, "RPE pair distance (frames: an integer; m: path length)")
-      ->check(CLI::PositiveNumber)
+      ->check(saloam::cli::positive_number())
       ->capture_default_str();
   app.add_option("--rpe-unit", rpe_unit, "unit of --rpe-delta: frames or m")
       ->check(CLI::IsMember({"frames", "m"}))
       ->capture_default_str();
   app.add_flag("--all-pairs", config.rpe.all_pairs, "RPE over all pairs at the delta, not consecutive ones");
   app.add_option("--rel-delta-tol", config.rpe.rel_delta_tol, "with --all-pairs and m: accepted relative length error")
-      ->check(CLI::PositiveNumber)
+      ->check(saloam::cli::positive_number())
       ->capture_default_str();
   app.add_flag("--pairs-from-ref", config.rpe.pairs_from_reference,
                "take RPE pair lengths from the reference (evo: estimate)");

@@ -7,6 +7,7 @@
 #include <exception>
 
 #include "tools/kitti2pcap/convert.hpp"
+#include "tools/cli/number_checks.hpp"
 
 int main(int argc, char** argv) {
   using namespace saloam::kitti2pcap;
@@ -29,11 +30,11 @@ int main(int argc, char** argv) {
   app.add_option("--first", config.first, "first scan (index in file-name order)");
   app.add_option("--count", config.count, "number of scans (default: all)");
   app.add_option("--max-residual", config.packer.max_residual_m, "points farther from their laser's beam are not written, m (default 0.25)")
-      ->check(CLI::PositiveNumber);
+      ->check(saloam::cli::positive_number());
   app.add_option("--share-tolerance", config.packer.max_angle_error_m,
                  "a point shares a firing if that firing's azimuth moves it by less than this, m (default 0.002; larger: fewer packets, "
                  "larger round-trip error)")
-      ->check(CLI::PositiveNumber);
+      ->check(saloam::cli::positive_number());
   app.add_option("--ref-fraction", config.sweep.ref_fraction,
                  "KITTI's reference time as a fraction of the sweep from the seam behind the car (default 0.5: facing forward, "
                  "which fits the data best)")
@@ -44,7 +45,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-redistort", no_redistort,
                "write the points as KITTI compensated them (per-point times then mean nothing: replay with deskew off)");
   app.add_option("--fit-subsample", config.motion.subsample, "every n-th point of a scan enters the motion fit (default 12)")
-      ->check(CLI::PositiveNumber);
+      ->check(saloam::cli::positive_number());
   app.add_flag("-q,--quiet", quiet, "only the total");
   bool print_lasers = false;
   app.add_flag("--lasers", print_lasers, "print the fitted calibration, laser by laser");

@@ -10,6 +10,7 @@
 
 #include "core/parallel/helper_thread.hpp"
 #include "tools/label/label_modes.hpp"
+#include "tools/cli/number_checks.hpp"
 
 int main(int argc, char** argv) {
   using namespace saloam;
@@ -44,7 +45,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile)
       ->needs(pcap_opt);
   app.add_option("--sensor-height", sensor_height_m, "LiDAR height above the road, m (default 1.723, KITTI)")
-      ->check(CLI::PositiveNumber);
+      ->check(saloam::cli::positive_number());
   app.add_flag("--per-scan", per_scan, "print one line per scan");
   bool confusion = false;
   app.add_flag("--confusion", confusion, "with ground truth: print which classes each true class was given");

@@ -9,6 +9,7 @@
 #include "drivers/can/dbc.hpp"
 #include "tools/listen/candump_checker.hpp"
 #include "tools/listen/udp_listener.hpp"
+#include "tools/cli/number_checks.hpp"
 
 int main(int argc, char** argv) {
   using namespace saloam;
@@ -32,7 +33,7 @@ int main(int argc, char** argv) {
   app.add_option("--bind", udp.bind_address, "local IPv4 address to bind / the multicast interface")->capture_default_str();
   app.add_option("--count", udp.count, "stop after this many poses (with --udp)")->needs(udp_option);
   app.add_option("--timeout", udp.timeout_s, "stop after this many seconds; with --count, fewer poses is a failure")
-      ->check(CLI::PositiveNumber)
+      ->check(saloam::cli::positive_number())
       ->needs(udp_option);
   app.add_option("--dbc", dbc_path, "DBC to decode with (default: the config/saloam.dbc built in)")
       ->check(CLI::ExistingFile)

@@ -10,4 +10,4 @@ saloam_add_subdirectories()
 saloam_add_library(saloam_sim
   SOURCES scene.cpp simulator.cpp world_streamer.cpp window_rays.cpp scan_outputs.cpp
   DEPS saloam_sim_traffic saloam_sim_sensor saloam_sim_output saloam_sim_raycast saloam_source saloam_velodyne saloam_trajectory)
-saloam_add_executable(saloam-sim SOURCES main.cpp DEPS saloam_sim CLI11::CLI11)
+saloam_add_executable(saloam-sim SOURCES main.cpp DEPS saloam_sim saloam_cli CLI11::CLI11)

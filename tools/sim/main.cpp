@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "tools/sim/simulator.hpp"
+#include "tools/cli/number_checks.hpp"
 
 namespace {
 
@@ -78,7 +79,8 @@ int main(int argc, char** argv) {
   app.add_option("--kitti-times", config.scene.path.kitti_times, "its times.txt (default: 10 Hz)")->check(CLI::ExistingFile);
   app.add_option("--kitti-calib", config.scene.path.kitti_calib, "calib.txt with Tr (default: KITTI 00-02)")->check(CLI::ExistingFile);
   app.add_option("--frames", frames, "frame range FIRST:LAST of the KITTI pose file");
-  app.add_option("--duration", config.scene.duration_s, "simulate at most this many seconds (default: the whole path)");
+  app.add_option("--duration", config.scene.duration_s, "simulate at most this many seconds (default: the whole path)")
+      ->check(saloam::cli::positive_number());  // the config's 0 means the whole path: not a value to ask for
   app.add_option("--seed", config.scene.seed, "world and traffic seed (same seed and options: same bytes)");
   app.add_option("--model", model, "hdl64e-s2, hdl64e-s2.1 or hdl64e-s3");
   app.add_option("--return-mode", mode, "strongest, last or dual (dual: S3 only)");
@@ -86,14 +88,14 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--rpm", config.sensor.rpm, "spin rate (default 600 = 10 Hz)");
   app.add_option("--start-time", start_time_s, "device time of the first packet, seconds past the hour (default 5)")->check(CLI::Range(0.0, 3599.0));
-  app.add_option("--range-noise", config.returns.range_noise_m, "1-sigma range noise, m (default 0.02)")->check(CLI::NonNegativeNumber);
+  app.add_option("--range-noise", config.returns.range_noise_m, "1-sigma range noise, m (default 0.02)")->check(saloam::cli::non_negative_number());
   app.add_option("--max-range", config.returns.max_range_m, "maximum range, m (default 120)")->check(CLI::Range(5.0, 130.0));
   app.add_option("--dropout", config.returns.dropout_probability, "returns lost at random, 0..1 (default 0.002)")->check(CLI::Range(0.0, 1.0));
-  app.add_option("--traffic", config.scene.traffic_density, "traffic density (0 = none, default 1)")->check(CLI::NonNegativeNumber);
-  app.add_option("--pedestrians", config.scene.pedestrian_density, "pedestrian and cyclist density (default 1)")->check(CLI::NonNegativeNumber);
-  app.add_option("--buildings", config.scene.building_density, "building density (default 1)")->check(CLI::NonNegativeNumber);
-  app.add_option("--trees", config.scene.tree_density, "tree density (default 1)")->check(CLI::NonNegativeNumber);
-  app.add_option("--parked", config.scene.parked_density, "parked-car density (default 1)")->check(CLI::NonNegativeNumber);
+  app.add_option("--traffic", config.scene.traffic_density, "traffic density (0 = none, default 1)")->check(saloam::cli::non_negative_number());
+  app.add_option("--pedestrians", config.scene.pedestrian_density, "pedestrian and cyclist density (default 1)")->check(saloam::cli::non_negative_number());
+  app.add_option("--buildings", config.scene.building_density, "building density (default 1)")->check(saloam::cli::non_negative_number());
+  app.add_option("--trees", config.scene.tree_density, "tree density (default 1)")->check(saloam::cli::non_negative_number());
+  app.add_option("--parked", config.scene.parked_density, "parked-car density (default 1)")->check(saloam::cli::non_negative_number());
   app.add_flag("--no-alongside", no_alongside, "no car driving alongside at the ego's speed");
   app.add_flag("--no-queue", no_queue, "no queue ahead where the ego stops");
   app.add_flag("--no-ego-body", no_body, "the ego vehicle does not block the lowest beams");

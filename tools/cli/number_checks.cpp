@@ -1,0 +1,45 @@
+#include "tools/cli/number_checks.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace saloam::cli {
+namespace {
+
+// The value as CLI11 will convert it: a finite double, or the reason it is none.
+bool parse(const std::string& text, double& value, std::string& error) {
+  try {
+    std::size_t used = 0;
+    value = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(value)) return true;
+  } catch (const std::exception&) {
+  }
+  error = "'" + text + "' is not a number";
+  return false;
+}
+
+}  // namespace
+
+CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double value = 0.0;
+        std::string error;
+        if (!parse(text, value, error)) return error;
+        return value > 0.0 ? std::string() : text + " is not above 0";
+      },
+      "POSITIVE");
+}
+
+CLI::Validator non_negative_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double value = 0.0;
+        std::string error;
+        if (!parse(text, value, error)) return error;
+        return value >= 0.0 ? std::string() : text + " is negative";
+      },
+      "NONNEGATIVE");
+}
+
+}  // namespace saloam::cli
