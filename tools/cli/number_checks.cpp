@@ -18,28 +18,26 @@ bool parse(const std::string& text, double& value, std::string& error) {
   return false;
 }
 
+// A check that accepts the numbers `ok` accepts; "TEXT<wrong>" for the others.
+CLI::Validator number_check(bool (*ok)(double), const char* wrong, const char* name) {
+  return CLI::Validator(
+      [ok, wrong](std::string& text) -> std::string {
+        double value = 0.0;
+        std::string error;
+        if (!parse(text, value, error)) return error;
+        return ok(value) ? std::string() : text + wrong;
+      },
+      name);
+}
+
 }  // namespace
 
 CLI::Validator positive_number() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        double value = 0.0;
-        std::string error;
-        if (!parse(text, value, error)) return error;
-        return value > 0.0 ? std::string() : text + " is not above 0";
-      },
-      "POSITIVE");
+  return number_check([](double value) { return value > 0.0; }, " is not above 0", "POSITIVE");
 }
 
 CLI::Validator non_negative_number() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        double value = 0.0;
-        std::string error;
-        if (!parse(text, value, error)) return error;
-        return value >= 0.0 ? std::string() : text + " is negative";
-      },
-      "NONNEGATIVE");
+  return number_check([](double value) { return value >= 0.0; }, " is negative", "NONNEGATIVE");
 }
 
 }  // namespace saloam::cli
