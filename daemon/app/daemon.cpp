@@ -170,6 +170,13 @@ int Daemon::run() {
                can_ ? fmt::format("CAN {} ", config_.can.interface) : "",
                udp_ ? fmt::format("UDP {}:{}", config_.udp.destination, config_.udp.pose_port) : "",
                udp_ && config_.udp.status_port ? fmt::format(" (status :{})", config_.udp.status_port) : "");
+  // Told now rather than when the map is asked for (SIGUSR1, shutdown), hours later.
+  const std::filesystem::path map_folder = std::filesystem::absolute(map_path()).parent_path();
+  std::error_code error;
+  if (!std::filesystem::is_directory(map_folder, error)) {
+    spdlog::warn("map.path: the folder {} does not exist: the map cannot be saved (SIGUSR1{})", map_folder.string(),
+                 config_.map.save_on_shutdown ? ", shutdown" : "");
+  }
   if (notifier_.watchdog_interval_ns() > 0) {
     spdlog::info("systemd watchdog: {} ms, pinged every {} ms while every stage progresses",
                  notifier_.watchdog_interval_ns() / kMs, notifier_.watchdog_interval_ns() / 2 / kMs);
@@ -421,10 +428,15 @@ std::vector<supervisor::StageProbe> Daemon::probes() const {
   };
 }
 
-void Daemon::save_map(const char* why, const std::vector<map::ExportedPoint>* snapshot) {
+std::filesystem::path Daemon::map_path() const {
   const char* state = std::getenv("STATE_DIRECTORY");  // systemd's StateDirectory=
   std::filesystem::path path = config_.map.path;
   if (path.is_relative() && state != nullptr) path = std::filesystem::path(state) / path;
+  return path;
+}
+
+void Daemon::save_map(const char* why, const std::vector<map::ExportedPoint>* snapshot) {
+  const std::filesystem::path path = map_path();
   try {
     const MapExportSummary summary = snapshot != nullptr ? export_map(*snapshot, path, config_.map.format)
                                                          : export_map(*pipeline_, path, config_.map.format);

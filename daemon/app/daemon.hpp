@@ -10,6 +10,7 @@
 //
 // Hot threads never log, never block on I/O and never wait for a slower stage in real time.
 
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -71,6 +72,8 @@ class Daemon {
   /// capture: mapping's last scans reach the map); else it skips it (a signal: within a second).
   void shutdown(const std::string& reason, bool drain = false);
   /// Writes the snapshot given, or else the joined pipeline's map.
+  /// map.path, under $STATE_DIRECTORY when relative and systemd gives one.
+  std::filesystem::path map_path() const;
   void save_map(const char* why, const std::vector<map::ExportedPoint>* snapshot = nullptr);
   /// Stalls (logged on change) and the watchdog ping.
   void check_progress(std::int64_t now_ns);

@@ -100,5 +100,20 @@ TEST(SaloamdCli, AnotherSensorsPacketsPointAtTheModel) {
   EXPECT_NE(run.err.find("none decoded as hdl64e-s2: is sensor.model the sensor's?"), std::string::npos) << run.err;
 }
 
+// A map folder that does not exist is reported at start-up, not when the map is asked for.
+TEST(SaloamdCli, AMapFolderThatDoesNotExistIsReportedAtStartUp) {
+  SALOAM_REQUIRE_DATA(capture, "pcap_hdl32e_veloview/monterey-first-100-packets.pcap");
+  const auto folder = test_folder("cli-map-folder-input");
+  const auto config = folder / "saloamd.yaml";
+  const auto missing = folder / "no-such-folder";
+  std::ofstream(config) << "can:\n  enabled: false\nudp:\n  destination: \"127.0.0.1\"\n  pose_port: " << free_udp_port()
+                        << "\n  status_port: " << free_udp_port() << "\nmap:\n  path: \"" << (missing / "map.pcd").string()
+                        << "\"\n  save_on_shutdown: true\n";
+  const auto run = saloamd({"--config", config.string(), "--pcap", capture.string(), "--rate", "max"}, "map-folder");
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.err.find("map.path: the folder " + missing.string() + " does not exist"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("shutdown: map not saved"), std::string::npos) << run.err;
+}
+
 }  // namespace
 }  // namespace saloam::test
