@@ -170,6 +170,17 @@ int Daemon::run() {
                can_ ? fmt::format("CAN {} ", config_.can.interface) : "",
                udp_ ? fmt::format("UDP {}:{}", config_.udp.destination, config_.udp.pose_port) : "",
                udp_ && config_.udp.status_port ? fmt::format(" (status :{})", config_.udp.status_port) : "");
+  if (can_) {
+    // The first open here, before the threads: its outcome belongs in the start-up's lines. The
+    // publisher thread owns the publisher from its start and reports the later failures.
+    can_->poll(monotonic_ns());
+    if (can_->counters().open) {
+      spdlog::info("CAN {}: open", config_.can.interface);
+    } else {
+      spdlog::warn("{}; saloamd runs on without CAN and tries again every {} ms", can_->last_open_error(),
+                   config_.can.reopen_interval_ns / kMs);
+    }
+  }
   // Told now rather than when the map is asked for (SIGUSR1, shutdown), hours later.
   const std::filesystem::path map_folder = std::filesystem::absolute(map_path()).parent_path();
   std::error_code error;

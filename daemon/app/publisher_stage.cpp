@@ -42,9 +42,17 @@ void PublisherStage::send(const PoseEstimate& pose, bool measure) {
   if (can_ != nullptr) {
     can_->publish(pose, monotonic_ns());
     record(latency_.can);
+    report_can_open_failure();
   }
   record(latency_.both);
   last_send_ns_ = monotonic_ns();
+}
+
+void PublisherStage::report_can_open_failure() {
+  const std::uint64_t failures = can_->open_failures();
+  if (failures == can_open_failures_seen_) return;
+  can_open_failures_seen_ = failures;
+  events_->push(logging::EventCode::kCanOpenFailed, static_cast<std::int64_t>(failures), 0, can_->last_open_error());
 }
 
 void PublisherStage::publish_held(std::int64_t now_ns) {
@@ -71,6 +79,7 @@ void PublisherStage::publish(pipeline::ScanResult& result) {
 
 void PublisherStage::run(std::stop_token stop) {
   name_this_thread("saloam-publish");
+  if (can_ != nullptr) can_open_failures_seen_ = can_->open_failures();  // the daemon logged those
   pipeline::ScanResult result;
   while (!stop.stop_requested()) {
     control_->beat(stop, *events_);
@@ -86,7 +95,10 @@ void PublisherStage::run(std::stop_token stop) {
       }
       break;
     }
-    if (can_ != nullptr) can_->poll(monotonic_ns());  // re-open a missing interface, read error frames
+    if (can_ != nullptr) {
+      can_->poll(monotonic_ns());  // re-open a missing interface, read error frames
+      report_can_open_failure();
+    }
     if (sensor_lost_.load(std::memory_order_relaxed)) publish_held(monotonic_ns());
     own_bell_->wait(kIdleWait, [this] { return pipeline_->result_waiting() || upstream_->finished(); });
   }

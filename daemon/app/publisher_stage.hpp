@@ -63,6 +63,8 @@ class PublisherStage {
   /// To every output; with `measure`, the latency from the pose's last packet to each send.
   void send(const PoseEstimate& pose, bool measure);
   void publish_held(std::int64_t now_ns);
+  /// A CAN open that failed since the last look: its reason to the log (this thread owns it).
+  void report_can_open_failure();
 
   pipeline::Pipeline* pipeline_;
   Doorbell* own_bell_;
@@ -78,6 +80,7 @@ class PublisherStage {
   PoseEstimate last_pose_;
   bool have_pose_ = false;
   std::int64_t last_send_ns_ = 0;  // monotonic
+  std::uint64_t can_open_failures_seen_ = 0;
   std::atomic<bool> sensor_lost_{false};
   std::atomic<std::uint64_t> held_{0};
   std::atomic<std::uint64_t> poses_{0};

@@ -41,6 +41,10 @@ FormattedEvent format_event(const Event& e, std::string_view thread) {
     case EventCode::kStallInjected:
       return {warn, fmt::format("{}: debug.stall_stage: stalling the {} stage now (fault injection)", thread, text),
               false};
+    case EventCode::kCanOpenFailed:
+      return {warn, fmt::format("{}: {} ({} failed opens so far; tried again every can.reopen_interval_ms)", thread,
+                                text, e.a),
+              true};
     case EventCode::kCount:
       break;
   }

@@ -25,6 +25,7 @@ enum class EventCode : std::uint16_t {
   kSourceCutShort,     ///< the capture ends in a record that cannot be read; a: packets delivered, text: frame and reason
   kSourceError,        ///< text: the source's message
   kStallInjected,      ///< text: the stage (debug.stall_stage)
+  kCanOpenFailed,      ///< a: failed opens so far; text: why the last one failed
   kCount
 };
 

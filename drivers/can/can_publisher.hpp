@@ -66,6 +66,9 @@ class CanPublisher {
   [[nodiscard]] CanCounters counters() const;
   /// Why the last open failed ("" when open). Not thread-safe: publisher thread only.
   [[nodiscard]] const std::string& last_open_error() const { return open_error_; }
+  /// Failed opens so far (any thread): the publisher thread reports each new one with
+  /// last_open_error().
+  [[nodiscard]] std::uint64_t open_failures() const { return counters_[kOpenFailures].load(std::memory_order_relaxed); }
   [[nodiscard]] const CanPublisherConfig& config() const { return config_; }
 
  private:

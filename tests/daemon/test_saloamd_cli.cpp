@@ -115,5 +115,20 @@ TEST(SaloamdCli, AMapFolderThatDoesNotExistIsReportedAtStartUp) {
   EXPECT_NE(run.err.find("shutdown: map not saved"), std::string::npos) << run.err;
 }
 
+// A CAN interface that cannot be opened is logged at start-up with the step that failed and
+// why, and the daemon runs on (here: no CAN in the kernel, or no such interface). Later failed
+// re-opens are the publisher thread's events (rate-limited).
+TEST(SaloamdCli, ACanInterfaceThatCannotBeOpenedIsLoggedWithWhy) {
+  SALOAM_REQUIRE_DATA(capture, "pcap_hdl32e_veloview/monterey-first-100-packets.pcap");
+  const auto folder = test_folder("cli-can-input");
+  const auto config = folder / "saloamd.yaml";
+  std::ofstream(config) << "can:\n  enabled: true\n  interface: saloamnope0\nudp:\n  destination: \"127.0.0.1\"\n"
+                        << "  pose_port: " << free_udp_port() << "\n  status_port: " << free_udp_port() << "\n";
+  const auto run = saloamd({"--config", config.string(), "--pcap", capture.string(), "--rate", "max"}, "can");
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.err.find("CAN interface 'saloamnope0': "), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("saloamd runs on without CAN and tries again every 1000 ms"), std::string::npos) << run.err;
+}
+
 }  // namespace
 }  // namespace saloam::test
