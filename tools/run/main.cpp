@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 
+#include <sched.h>
 #include <unistd.h>
 #ifndef SALOAM_JEMALLOC
 #include <malloc.h>  // mallopt
@@ -43,6 +44,7 @@ struct Options {
   std::string kitti_calib;
   std::string map_format = "both";
   std::string deskew = "auto";
+  std::string stage_threads = "auto";
   std::size_t first = 0;
   std::size_t count = 0;
   bool no_mapping = false;
@@ -116,6 +118,29 @@ std::string chosen_labels(const Options& o) {
   return !o.kitti.empty() && o.mode == "semantic" ? "gt" : "none";
 }
 
+// The CPUs this process may run on.
+int usable_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return 1;
+  return CPU_COUNT(&set);
+}
+
+// --stage-threads: the threads of each stage (labeller, odometry, mapping), or none for the
+// config's. Lockstep with the rule-based labeller keeps the reader, odometry and mapping threads
+// all busy; on at most three CPUs they fill them, and a stage's helper only adds its hand-overs:
+// 10 % more CPU a scan and 7 % fewer scans a second on two cores (BENCHMARK.md ## Pipeline).
+// With precomputed labels the reader idles and the helpers use what it leaves.
+std::optional<std::uint32_t> stage_threads(const Options& o) {
+  if (o.stage_threads == "1" || o.stage_threads == "2") return static_cast<std::uint32_t>(std::stoul(o.stage_threads));
+  if (o.stage_threads == "config") return std::nullopt;
+  if (o.stage_threads != "auto") {
+    throw CLI::ValidationError("--stage-threads", fmt::format("'{}' is not auto, config, 1 or 2", o.stage_threads));
+  }
+  if (o.pipeline_mode == "lockstep" && chosen_labels(o) == "rules" && usable_cpus() <= 3) return 1U;
+  return std::nullopt;
+}
+
 // The rule-based labeller with --labels rules, else none (the scan sources read precomputed
 // labels).
 std::unique_ptr<saloam::semantic::LabelSource> make_labeller(const Options& o, std::uint32_t threads) {
@@ -175,6 +200,11 @@ int run_all(const Options& given) {
   if (o.map_format != "pcd" && o.map_format != "ply" && o.map_format != "both" && o.map_format != "none") {
     throw CLI::ValidationError("--map-format", fmt::format("'{}' is not pcd, ply, both or none", o.map_format));
   }
+  if (const std::optional<std::uint32_t> threads = stage_threads(o)) {
+    daemon.labels.threads = *threads;
+    daemon.method.odometry.threads = *threads;
+    daemon.method.mapping.threads = *threads;
+  }
   const pipeline::PipelineConfig config = make_config(o, daemon.method, kitti);
   std::unique_ptr<run::ScanSource> source = make_source(o);
   std::optional<Eigen::Isometry3d> T_cam_lidar;
@@ -199,9 +229,12 @@ int run_all(const Options& given) {
   run::RunReport report;
   run::RunSummary summary;
   summary.input = source->describe();
-  summary.mode = fmt::format("{} features, labels {}, {} pipeline, mapping {}, dynamic filter 2 {}, deskew {}", o.mode,
-                             chosen_labels(o), o.pipeline_mode, o.no_mapping ? "off" : "on", o.no_dynamic_filter ? "off" : "on",
-                             config.odometry.odometry.deskew ? "on" : "off");
+  summary.mode = fmt::format(
+      "{} features, labels {}, {} pipeline, mapping {}, dynamic filter 2 {}, deskew {}; threads: {}odometry {}, mapping {}",
+      o.mode, chosen_labels(o), o.pipeline_mode, o.no_mapping ? "off" : "on", o.no_dynamic_filter ? "off" : "on",
+      config.odometry.odometry.deskew ? "on" : "off",
+      labeller ? fmt::format("labeller {}, ", daemon.labels.threads) : std::string(), config.odometry.threads,
+      config.mapping.threads);
   Progress progress(!o.quiet, source->expected_scans());
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed_s = [&start] {
@@ -295,6 +328,10 @@ int main(int argc, char** argv) {
   app.add_option("--deskew", o.deskew, "auto (off for KITTI, for captures the config's: on by default), on or off")->capture_default_str();
   app.add_option("--first", o.first, "skip this many scans")->capture_default_str();
   app.add_option("--count", o.count, "process at most this many scans (0 = all)")->capture_default_str();
+  app.add_option("--stage-threads", o.stage_threads,
+                 "threads of the labeller, odometry and mapping each: 1, 2, config (--config's, 2 without one) or auto "
+                 "(1 in lockstep with rule labels on at most 3 CPUs, where the three stages fill them; else config)")
+      ->capture_default_str();
   app.add_flag("--no-mapping", o.no_mapping, "odometry only");
   app.add_flag("--no-dynamic-filter", o.no_dynamic_filter, "mapping without dynamic filter 2");
   app.add_flag("--movable-features", o.movable_features, "semantic mode: static movable classes give features too");
