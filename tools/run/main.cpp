@@ -129,7 +129,7 @@ int usable_cpus() {
 // --stage-threads: the threads of each stage (labeller, odometry, mapping), or none for the
 // config's. Lockstep with the rule-based labeller keeps the reader, odometry and mapping threads
 // all busy; on at most three CPUs they fill them, and a stage's helper only adds its hand-overs:
-// 10 % more CPU a scan and 7 % fewer scans a second on two cores (BENCHMARK.md ## Pipeline).
+// about 10 % more CPU a scan and 8 % fewer scans a second on two cores (BENCHMARK.md ## Pipeline).
 // With precomputed labels the reader idles and the helpers use what it leaves.
 std::optional<std::uint32_t> stage_threads(const Options& o) {
   if (o.stage_threads == "1" || o.stage_threads == "2") return static_cast<std::uint32_t>(std::stoul(o.stage_threads));
