@@ -96,7 +96,8 @@ TEST(SaloamdCli, AnotherSensorsPacketsPointAtTheModel) {
                         << "\n  status_port: " << free_udp_port() << "\n";
   const auto run = saloamd({"--config", config.string(), "--pcap", capture.string(), "--rate", "max"}, "other-sensor");
   EXPECT_EQ(run.status, 0) << run.err;
-  EXPECT_NE(run.err.find("bad bank id 2702"), std::string::npos) << run.err;
+  // The count is the one at the first warning (later ones are rate-limited): not checked.
+  EXPECT_NE(run.err.find("packets rejected so far: wrong size 0, bad bank id "), std::string::npos) << run.err;
   EXPECT_NE(run.err.find("none decoded as hdl64e-s2: is sensor.model the sensor's?"), std::string::npos) << run.err;
 }
 
