@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <type_traits>
 
@@ -28,7 +29,25 @@ std::string show(const T& value) {
 }  // namespace
 
 YamlReader::YamlReader(YAML::Node node, std::string file, std::string path)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {
+  refuse_repeated_keys();
+}
+
+// yaml-cpp keeps both entries of a key given twice, and a lookup finds one of them: an edit that
+// adds a key already set further up would be ignored, or would override, without a word.
+void YamlReader::refuse_repeated_keys() const {
+  if (!node_.IsMap()) return;
+  std::map<std::string, int> first_line;
+  for (const auto& entry : node_) {
+    if (!entry.first.IsScalar()) throw ConfigError(where("?", entry.first) + ": a key must be a plain name");
+    const std::string key = entry.first.Scalar();
+    const int line = entry.first.Mark().line + 1;
+    const auto [it, inserted] = first_line.emplace(key, line);
+    if (!inserted) {
+      throw ConfigError(where(key, entry.first) + ": given twice (first at line " + std::to_string(it->second) + ")");
+    }
+  }
+}
 
 YamlReader YamlReader::from_file(const std::string& path) {
   try {

@@ -2,7 +2,8 @@
 // Reads a YAML config into plain config structs, refusing what it does not understand.
 //
 // Every key read is marked; `finish()` then refuses any key left unread, so a misspelt key is
-// an error at start-up rather than a silently ignored setting. Errors name the file, the
+// an error at start-up rather than a silently ignored setting. A key given twice in one mapping
+// is refused too. Errors name the file, the
 // line and the full key path ("odometry.huber_m: expected a number > 0, got -1 (line 12)").
 
 #include <functional>
@@ -55,7 +56,9 @@ class YamlReader {
   [[noreturn]] void fail(const std::string& key, const std::string& message) const;
 
  private:
+  /// Throws ConfigError for a key the mapping gives twice.
   YamlReader(YAML::Node node, std::string file, std::string path);
+  void refuse_repeated_keys() const;
   std::optional<YAML::Node> take(const std::string& key);
   std::string where(const std::string& key, const YAML::Node& node) const;
   template <typename T>

@@ -59,6 +59,15 @@ TEST(YamlReader, UnknownKeyIsNamedWithItsPathAndLine) {
   EXPECT_NE(error_of("modes: semantic\n").find("modes (line 1): unknown key"), std::string::npos);
 }
 
+TEST(YamlReader, AKeyGivenTwiceIsRefusedWithBothLines) {
+  EXPECT_EQ(error_of("rounds: 3\nport: 1\nrounds: 4\n"), "test.yaml: rounds (line 3): given twice (first at line 1)");
+  EXPECT_EQ(error_of("odometry:\n  huber_m: 0.2\n  huber_m: 0.3\n"),
+            "test.yaml: odometry.huber_m (line 3): given twice (first at line 2)");
+  EXPECT_EQ(error_of("odometry:\n  huber_m: 0.2\nodometry:\n  voxel_m: [1]\n"),
+            "test.yaml: odometry (line 3): given twice (first at line 1)");
+  EXPECT_EQ(error_of("odometry:\n  huber_m: 0.2\nrounds: 3\n"), "no error");
+}
+
 TEST(YamlReader, WrongTypesAreRefused) {
   EXPECT_EQ(error_of("rounds: two\n"), "test.yaml: rounds (line 1): expected an integer, got 'two'");
   EXPECT_NE(error_of("deskew: maybe\n").find("expected true or false"), std::string::npos);

@@ -1,0 +1,2 @@
+udp:
+  pose_prot: 5600
