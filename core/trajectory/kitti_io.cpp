@@ -11,30 +11,6 @@ namespace saloam::trajectory {
 
 namespace {
 
-// Stamps of a times.txt: one number a line, strictly increasing, `expected` lines.
-std::vector<std::int64_t> read_kitti_times(const std::filesystem::path& path, std::size_t expected,
-                                           const std::filesystem::path& poses_path) {
-  detail::TextFile file(path);
-  std::vector<std::int64_t> stamps_ns;
-  std::vector<std::string_view> fields;
-  while (file.next_record(fields, false)) {
-    if (fields.size() != 1)
-      throw FileError(fmt::format("{}: expected 1 stamp, found {} fields", file.where(), fields.size()));
-    const auto stamp_ns = detail::parse_stamp_ns(fields[0]);
-    if (!stamp_ns) throw FileError(fmt::format("{}: '{}' is not a stamp in seconds", file.where(), fields[0]));
-    if (!stamps_ns.empty() && *stamp_ns <= stamps_ns.back()) {
-      throw FileError(fmt::format("{}: stamp {} s is not after the previous stamp {} s", file.where(),
-                                  detail::format_stamp(*stamp_ns), detail::format_stamp(stamps_ns.back())));
-    }
-    stamps_ns.push_back(*stamp_ns);
-  }
-  if (stamps_ns.size() != expected) {
-    throw FileError(fmt::format("{}: {} stamps for the {} poses of {}", path.string(), stamps_ns.size(), expected,
-                                poses_path.string()));
-  }
-  return stamps_ns;
-}
-
 Eigen::Isometry3d to_isometry(const Eigen::Matrix<double, 3, 4>& matrix) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.matrix().topRows<3>() = matrix;
@@ -55,6 +31,24 @@ std::string format_pose(const Eigen::Isometry3d& T) {
 
 }  // namespace
 
+std::vector<std::int64_t> read_kitti_times(const std::filesystem::path& path) {
+  detail::TextFile file(path);
+  std::vector<std::int64_t> stamps_ns;
+  std::vector<std::string_view> fields;
+  while (file.next_record(fields, false)) {
+    if (fields.size() != 1)
+      throw FileError(fmt::format("{}: expected 1 stamp, found {} fields", file.where(), fields.size()));
+    const auto stamp_ns = detail::parse_stamp_ns(fields[0]);
+    if (!stamp_ns) throw FileError(fmt::format("{}: '{}' is not a stamp in seconds", file.where(), fields[0]));
+    if (!stamps_ns.empty() && *stamp_ns <= stamps_ns.back()) {
+      throw FileError(fmt::format("{}: stamp {} s is not after the previous stamp {} s", file.where(),
+                                  detail::format_stamp(*stamp_ns), detail::format_stamp(stamps_ns.back())));
+    }
+    stamps_ns.push_back(*stamp_ns);
+  }
+  return stamps_ns;
+}
+
 Trajectory read_kitti_poses(const std::filesystem::path& poses_path, const std::filesystem::path& times_path,
                             const ReadConfig& config) {
   detail::TextFile file(poses_path);
@@ -72,7 +66,11 @@ Trajectory read_kitti_poses(const std::filesystem::path& poses_path, const std::
   }
   if (trajectory.empty()) throw FileError(fmt::format("{}: no poses", poses_path.string()));
   if (!times_path.empty()) {
-    const auto stamps_ns = read_kitti_times(times_path, trajectory.size(), poses_path);
+    const auto stamps_ns = read_kitti_times(times_path);
+    if (stamps_ns.size() != trajectory.size()) {
+      throw FileError(fmt::format("{}: {} stamps for the {} poses of {}", times_path.string(), stamps_ns.size(),
+                                  trajectory.size(), poses_path.string()));
+    }
     for (std::size_t i = 0; i < stamps_ns.size(); ++i) trajectory.poses[i].stamp_ns = stamps_ns[i];
     trajectory.has_stamps = true;
   }

@@ -94,6 +94,16 @@ TEST_F(TrajectoryFiles, KittiRoundTripIsBitExact) {
   }
 }
 
+TEST_F(TrajectoryFiles, KittiTimesAreStrictlyIncreasingStampsNamedByLine) {
+  EXPECT_EQ(read_kitti_times(write("times.txt", "0.000000e+00\n1.037359e-01\n0.2\n")),
+            (std::vector<std::int64_t>{0, 103'735'900, 200'000'000}));
+  expect_file_error([&] { (void)read_kitti_times(write("back.txt", "0.0\n0.1\n0.05\n")); },
+                    {"back.txt:3", "0.050000000 s is not after the previous stamp 0.100000000 s"});
+  expect_file_error([&] { (void)read_kitti_times(write("same.txt", "0.1\n0.1\n")); }, {"same.txt:2", "not after"});
+  expect_file_error([&] { (void)read_kitti_times(write("word.txt", "0.0\nabc\n")); },
+                    {"word.txt:2", "'abc' is not a stamp in seconds"});
+}
+
 TEST_F(TrajectoryFiles, TumRoundTripKeepsStampsExactlyAndPoses) {
   const Trajectory original = example_trajectory();
   write_tum(original, dir_ / "traj.tum");

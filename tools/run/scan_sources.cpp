@@ -9,32 +9,10 @@
 #include "core/kitti/kitti_scan.hpp"
 #include "drivers/velodyne/calibration.hpp"
 #include "drivers/velodyne/model.hpp"
+#include "core/trajectory/kitti_io.hpp"
 
 namespace saloam::run {
 namespace {
-
-// KITTI times.txt: one stamp in seconds a line.
-std::vector<std::int64_t> read_times(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open");
-  std::vector<std::int64_t> stamps;
-  std::string line;
-  for (std::size_t number = 1; std::getline(in, line); ++number) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    std::size_t used = 0;
-    double seconds = 0.0;
-    try {
-      seconds = std::stod(line, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || line.find_first_not_of(" \t\r", used) != std::string::npos) {
-      throw std::runtime_error(fmt::format("{}:{}: not a time in seconds: '{}'", path.string(), number, line));
-    }
-    stamps.push_back(static_cast<std::int64_t>(std::llround(seconds * 1e9)));
-  }
-  return stamps;
-}
 
 std::unique_ptr<semantic::SidecarLabels> open_sidecar(const std::filesystem::path& path, std::uint16_t cut_azimuth_cdeg) {
   if (path.empty()) return nullptr;
@@ -68,7 +46,7 @@ KittiSequence::KittiSequence(const std::filesystem::path& dir, KittiLabels label
   const auto times = dir / "times.txt";
   std::vector<std::int64_t> stamps;
   if (std::filesystem::exists(times)) {
-    stamps = read_times(times);
+    stamps = trajectory::read_kitti_times(times);  // strictly increasing, or an error naming the line
     if (stamps.size() < end) {
       throw std::runtime_error(fmt::format("{}: {} stamps for {} scans", times.string(), stamps.size(), all.size()));
     }
