@@ -11,6 +11,7 @@
 #include "drivers/velodyne/decoder.hpp"
 #include "drivers/velodyne/scan_assembler.hpp"
 #include "tools/sim/output/label_sidecar.hpp"
+#include "core/trajectory/kitti_io.hpp"
 
 namespace saloam::kitti2pcap {
 
@@ -40,18 +41,14 @@ std::vector<double> scan_times(const ConvertConfig& config, std::size_t count) {
     for (std::size_t i = 0; i < count; ++i) times.push_back(0.1 * static_cast<double>(i));
     return times;
   }
-  std::ifstream in(config.times_file);
-  if (!in) throw std::invalid_argument(config.times_file.string() + ": cannot read");
-  std::vector<double> all;
-  double t = 0.0;
-  while (in >> t) all.push_back(t);
-  if (all.size() < config.first + count) {
-    throw std::invalid_argument(config.times_file.string() + ": has " + std::to_string(all.size()) + " stamps, need " +
-                                std::to_string(config.first + count));
+  // Strictly increasing, or an error naming the line (core/trajectory's reader, as saloam-run's).
+  const std::vector<std::int64_t> all_ns = trajectory::read_kitti_times(config.times_file);
+  if (all_ns.size() < config.first + count) {
+    throw std::invalid_argument(config.times_file.string() + ": has " + std::to_string(all_ns.size()) +
+                                " stamps, need " + std::to_string(config.first + count));
   }
-  for (std::size_t i = 0; i < count; ++i) times.push_back(all[config.first + i] - all[config.first]);
-  for (std::size_t i = 1; i < count; ++i) {
-    if (!(times[i] > times[i - 1])) throw std::invalid_argument(config.times_file.string() + ": stamps do not increase at scan " + std::to_string(config.first + i));
+  for (std::size_t i = 0; i < count; ++i) {
+    times.push_back(static_cast<double>(all_ns[config.first + i] - all_ns[config.first]) * 1e-9);
   }
   return times;
 }
