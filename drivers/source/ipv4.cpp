@@ -38,6 +38,11 @@ std::string format_ipv4(std::uint32_t ipv4) {
 
 std::uint32_t resolve_ipv4(std::string_view host) {
   if (const auto literal = parse_ipv4(host)) return *literal;
+  // Digits and dots only is no host name (no top-level domain is numeric): a mistyped address,
+  // which getaddrinfo would take in inet_aton's old forms ("1.2.3" = 1.2.0.3, "10" = 0.0.0.10).
+  if (!host.empty() && host.find_first_not_of("0123456789.") == std::string_view::npos) {
+    throw std::invalid_argument(fmt::format("'{}' is not an IPv4 address (four numbers 0-255, such as 192.168.1.201)", host));
+  }
   addrinfo hints{};
   hints.ai_family = AF_INET;
   hints.ai_socktype = SOCK_DGRAM;

@@ -3,6 +3,7 @@ saloam_add_test(test_pcap_writer SOURCES test_pcap_writer.cpp LIBS saloam_source
 saloam_add_test(test_frame_parser SOURCES test_frame_parser.cpp LIBS saloam_source LABELS asan)
 saloam_add_test(test_pcap_source SOURCES test_pcap_source.cpp LIBS saloam_source LABELS asan)
 saloam_add_test(test_pcap_pacing SOURCES test_pcap_pacing.cpp LIBS saloam_source)
+saloam_add_test(test_ipv4 SOURCES test_ipv4.cpp LIBS saloam_source LABELS asan)
 saloam_add_test(test_udp_source SOURCES test_udp_source.cpp LIBS saloam_source LABELS asan)
 saloam_add_test(test_replay_udp SOURCES test_replay_udp.cpp LIBS saloam_source DEPENDS saloam-replay TIMEOUT 120)
 saloam_add_benchmark(bench_pcap_source SOURCES bench_pcap_source.cpp LIBS saloam_source)
