@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #include "tests/support/child_process.hpp"
@@ -17,7 +18,10 @@ namespace saloam::test {
 
 /// A folder for one test's files, below the build tree, emptied first.
 inline std::filesystem::path test_folder(const std::string& name) {
-  const auto dir = env_path("SALOAM_BUILD_DIR") / "tests" / "daemon" / name;
+  const auto build = env_path("SALOAM_BUILD_DIR");
+  // Unset outside ctest: the folders would land in the working directory (the source tree).
+  if (build.empty()) throw std::runtime_error("SALOAM_BUILD_DIR is not set: run the daemon's tests through ctest");
+  const auto dir = build / "tests" / "daemon" / name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

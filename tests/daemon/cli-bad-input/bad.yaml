@@ -1,2 +1,0 @@
-udp:
-  pose_prot: 5600
