@@ -366,18 +366,19 @@ void Daemon::warn_on_counters() {
   const std::uint64_t rejected = rejected_packets(counters_);
   if (rejected != receiver_rejected_seen_) {
     if (const auto held = warnings_.admit("packets", now)) {
+      const std::uint64_t wrong_size = counters_.wrong_size.load();
+      const std::uint64_t bad_bank_id = counters_.bad_bank_id.load();
+      const std::uint64_t bad_azimuth = counters_.bad_azimuth.load();
       // Data packets arrive and none decodes: most likely another sensor than the configured one
       // (an HDL-32E or VLP-16 sends other sizes and bank ids).
-      const std::uint64_t undecodable =
-          counters_.wrong_size.load() + counters_.bad_bank_id.load() + counters_.bad_azimuth.load();
       const std::string hint =
-          counters_.accepted.load() == 0 && undecodable > 0
+          counters_.accepted.load() == 0 && wrong_size + bad_bank_id + bad_azimuth > 0
               ? fmt::format("; none decoded as {}: is sensor.model the sensor's?", velodyne::to_string(config_.sensor.model))
               : "";
       spdlog::warn("{} packets rejected so far: wrong size {}, bad bank id {}, bad azimuth {}, foreign source {}, not "
                    "UDP {}{}{}",
-                   rejected, counters_.wrong_size.load(), counters_.bad_bank_id.load(), counters_.bad_azimuth.load(),
-                   counters_.foreign_source.load(), counters_.not_udp.load(), hint, logging::suppressed_suffix(*held));
+                   rejected, wrong_size, bad_bank_id, bad_azimuth, counters_.foreign_source.load(),
+                   counters_.not_udp.load(), hint, logging::suppressed_suffix(*held));
     }
     receiver_rejected_seen_ = rejected;
   }

@@ -3,8 +3,8 @@
 //
 // Every key read is marked; `finish()` then refuses any key left unread, so a misspelt key is
 // an error at start-up rather than a silently ignored setting. A key given twice in one mapping
-// is refused too. Errors name the file, the
-// line and the full key path ("odometry.huber_m: expected a number > 0, got -1 (line 12)").
+// is refused too. Errors name the file, the line and the full key path
+// ("odometry.huber_m: expected a number > 0, got -1 (line 12)").
 
 #include <functional>
 #include <optional>

@@ -17,9 +17,9 @@
 #include "core/trajectory/kitti_io.hpp"
 #include "core/trajectory/text_file.hpp"
 #include "core/trajectory/tum_io.hpp"
+#include "tools/cli/number_checks.hpp"
 #include "tools/eval/plot.hpp"
 #include "tools/eval/report.hpp"
-#include "tools/cli/number_checks.hpp"
 
 namespace {
 

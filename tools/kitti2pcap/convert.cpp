@@ -11,7 +11,6 @@
 #include "drivers/velodyne/decoder.hpp"
 #include "drivers/velodyne/scan_assembler.hpp"
 #include "tools/sim/output/label_sidecar.hpp"
-#include "core/trajectory/kitti_io.hpp"
 
 namespace saloam::kitti2pcap {
 

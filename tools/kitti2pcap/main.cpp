@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <exception>
 
-#include "tools/kitti2pcap/convert.hpp"
 #include "tools/cli/number_checks.hpp"
+#include "tools/kitti2pcap/convert.hpp"
 
 int main(int argc, char** argv) {
   using namespace saloam::kitti2pcap;

@@ -9,8 +9,8 @@
 #include <exception>
 
 #include "core/parallel/helper_thread.hpp"
-#include "tools/label/label_modes.hpp"
 #include "tools/cli/number_checks.hpp"
+#include "tools/label/label_modes.hpp"
 
 int main(int argc, char** argv) {
   using namespace saloam;

@@ -7,9 +7,9 @@
 #include <exception>
 
 #include "drivers/can/dbc.hpp"
+#include "tools/cli/number_checks.hpp"
 #include "tools/listen/candump_checker.hpp"
 #include "tools/listen/udp_listener.hpp"
-#include "tools/cli/number_checks.hpp"
 
 int main(int argc, char** argv) {
   using namespace saloam;

@@ -1,15 +1,14 @@
 #include "tools/run/scan_sources.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "core/kitti/kitti_scan.hpp"
+#include "core/trajectory/kitti_io.hpp"
 #include "drivers/velodyne/calibration.hpp"
 #include "drivers/velodyne/model.hpp"
-#include "core/trajectory/kitti_io.hpp"
 
 namespace saloam::run {
 namespace {

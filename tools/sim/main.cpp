@@ -11,8 +11,8 @@
 
 #include <unistd.h>
 
-#include "tools/sim/simulator.hpp"
 #include "tools/cli/number_checks.hpp"
+#include "tools/sim/simulator.hpp"
 
 namespace {
 
