@@ -272,7 +272,9 @@ void Daemon::tick(std::int64_t now_ns) {
   // A lossless replay waits for the pipeline, so a pause in packets says nothing about the
   // "sensor": it is present while the receiver runs, and stays so once the capture has ended
   // (the scans still queued are published as they are, not flagged sensor-lost between held poses).
-  const bool replay_over = mode_.lossless && receiver_control_.finished();
+  // A capture read to its end before the first look still counts its packets once: else it
+  // would never have been present, and every status would say sensor lost.
+  const bool replay_over = mode_.lossless && receiver_control_.finished() && presence_.ever_seen();
   const std::uint64_t seen = mode_.lossless
                                  ? counters_.received.load(std::memory_order_relaxed) + receiver_control_.heartbeat()
                                  : counters_.received.load(std::memory_order_relaxed);
@@ -519,7 +521,7 @@ void Daemon::shutdown(const std::string& reason, bool drain) {
   }
   log_run_latency();
   spdlog::info("stopped in {:.0f} ms: {} packets, {} scans, {} poses published (and {} held while the sensor was "
-               "lost); {} scans filled a reused buffer",
+               "lost); {} scan buffers came back from the pipeline for reuse",
                (monotonic_ns() - begin_ns) * 1e-6, counters_.received.load(), decoder_stage_->scans_emitted(),
                publisher_stage_->poses_published(), publisher_stage_->held_poses_published(),
                decoder_stage_->buffers_reused());

@@ -101,6 +101,25 @@ TEST(SaloamdCli, AnotherSensorsPacketsPointAtTheModel) {
   EXPECT_NE(run.err.find("none decoded as hdl64e-s2: is sensor.model the sensor's?"), std::string::npos) << run.err;
 }
 
+// A lossless replay of a capture too short to outlast the daemon's first look at the receiver
+// (a real HDL-32E capture of 18 turns, read in a few milliseconds) still saw a sensor: no status
+// says it was lost, and no status flags the poses sensor-lost (0x10).
+TEST(SaloamdCli, AShortLosslessReplayHadASensor) {
+  SALOAM_REQUIRE_DATA(capture, "pcap_hdl32e_veloview/monterey-first-100-packets.pcap");
+  SALOAM_REQUIRE_DATA(calibration, "calib_ros_velodyne/32db.yaml");
+  const auto folder = test_folder("cli-short-replay-input");
+  const auto config = folder / "saloamd.yaml";
+  std::ofstream(config) << "can:\n  enabled: false\nudp:\n  destination: \"127.0.0.1\"\n  pose_port: " << free_udp_port()
+                        << "\n  status_port: " << free_udp_port() << "\nsensor:\n  model: hdl32e\n  calibration: \""
+                        << calibration.string() << "\"\n";
+  const auto run = saloamd({"--config", config.string(), "--pcap", capture.string(), "--rate", "max"}, "short-replay");
+  EXPECT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.err.find("status: sensor present"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("sensor LOST"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("pose status 0x1"), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find(" 0 poses published"), std::string::npos) << run.err;
+}
+
 // A map folder that does not exist is reported at start-up, not when the map is asked for.
 TEST(SaloamdCli, AMapFolderThatDoesNotExistIsReportedAtStartUp) {
   SALOAM_REQUIRE_DATA(capture, "pcap_hdl32e_veloview/monterey-first-100-packets.pcap");
