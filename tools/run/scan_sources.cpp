@@ -57,6 +57,23 @@ KittiSequence::KittiSequence(const std::filesystem::path& dir, KittiLabels label
   if (labels_ == KittiLabels::kGroundTruth && !std::filesystem::is_directory(dir / "labels")) {
     throw std::runtime_error(dir.string() + ": --labels gt but there is no labels/ folder");
   }
+  // Before any scan runs: a sequence labelled only in part would otherwise stop at its first
+  // unlabelled scan, with the run's work up to there lost.
+  if (labels_ == KittiLabels::kGroundTruth) {
+    std::size_t missing = 0;
+    std::filesystem::path first_missing;
+    for (std::size_t i = first; i < end; ++i) {
+      const std::filesystem::path file = label_files_.file_for(i);
+      if (std::filesystem::exists(file)) continue;
+      if (missing++ == 0) first_missing = file;
+    }
+    if (missing > 0) {
+      throw std::runtime_error(fmt::format(
+          "{}: {} of the {} scans have no label file, the first {} (--labels gt needs one per scan: "
+          "--labels rules or none, or --first/--count to run the labelled ones)",
+          dir.string(), missing, end - first, first_missing.string()));
+    }
+  }
 }
 
 bool KittiSequence::next(pipeline::ScanInput& input) {
