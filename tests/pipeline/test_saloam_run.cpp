@@ -12,6 +12,8 @@
 #include <sstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "core/map/map_export.hpp"
 #include "core/trajectory/kitti_io.hpp"
 #include "core/trajectory/tum_io.hpp"
@@ -61,6 +63,17 @@ TEST(SaloamRun, GeometricModeOnTheRealScans) {
   EXPECT_NE(c.output.find("6 scans"), std::string::npos) << c.output;
   EXPECT_NE(c.output.find("scans/s"), std::string::npos);
   EXPECT_NE(c.output.find("RSS"), std::string::npos);
+  // What filter 1 kept and why it dropped the rest: KITTI's returns within 5 m of the sensor
+  // (the ego-vehicle gate) and none for labels (there are none).
+  EXPECT_NE(c.output.find("filter 1: kept "), std::string::npos) << c.output;
+  EXPECT_NE(c.output.find("; dropped too close "), std::string::npos) << c.output;
+  EXPECT_EQ(c.output.find("unlabeled"), std::string::npos) << c.output;
+  EXPECT_EQ(c.output.find("most poses are degenerate"), std::string::npos) << c.output;
+  const auto summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  EXPECT_GT(summary["filter_kept_percent"].get<double>(), 50.0);
+  EXPECT_LT(summary["filter_kept_percent"].get<double>(), 100.0);
+  EXPECT_GT(summary["filter_dropped_percent"]["too close"].get<double>(), 0.0);
+  EXPECT_EQ(summary["filter_dropped_percent"]["unlabeled"].get<double>(), 0.0);
   for (const char* file : {"poses.tum", "mapped.tum", "poses_kitti.txt", "mapped_kitti.txt", "timings.csv",
                            "summary.json", "map.pcd", "map.ply"}) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;

@@ -42,6 +42,36 @@ trajectory::Trajectory make_trajectory() {
   return t;
 }
 
+// What filter 1 kept of the points, and the shares it dropped and why (those it dropped any
+// of): a run whose poses are mostly degenerate often kept too little, through a range gate
+// made for another sensor or scene (the ego-vehicle gate of 5 m drops most of an indoor scan).
+std::string describe_filter(const std::vector<pipeline::ScanResult>& results, nlohmann::json& json) {
+  std::uint64_t input = 0;
+  std::vector<std::pair<const char*, std::uint64_t>> dropped = {
+      {"not finite", 0}, {"second returns", 0}, {"too close", 0},     {"too far", 0},      {"outliers", 0},
+      {"unlabeled", 0},  {"unknown labels", 0}, {"moving", 0},        {"tiny movable clusters", 0}};
+  std::uint64_t kept = 0;
+  for (const auto& r : results) {
+    const preprocess::FilterCounters& f = r.filter;
+    input += f.input;
+    kept += f.kept;
+    const std::uint32_t counts[] = {f.non_finite, f.duplicate_return, f.too_close, f.too_far, f.outlier,
+                                    f.unlabeled,  f.unknown_label,    f.moving,    f.tiny_movable_cluster};
+    for (std::size_t i = 0; i < dropped.size(); ++i) dropped[i].second += counts[i];
+  }
+  const auto percent = [input](std::uint64_t n) { return input == 0 ? 0.0 : 100.0 * static_cast<double>(n) / static_cast<double>(input); };
+  json["filter_kept_percent"] = percent(kept);
+  std::string text = fmt::format("filter 1: kept {:.1f} % of {:.0f} points a scan", percent(kept),
+                                 results.empty() ? 0.0 : static_cast<double>(input) / static_cast<double>(results.size()));
+  std::string reasons;
+  for (const auto& [reason, count] : dropped) {
+    json["filter_dropped_percent"][reason] = percent(count);
+    if (count > 0) reasons += fmt::format("{}{} {:.1f} %", reasons.empty() ? "" : ", ", reason, percent(count));
+  }
+  if (!reasons.empty()) text += "; dropped " + reasons;
+  return text;
+}
+
 }  // namespace
 
 std::uint64_t resident_kb() {
@@ -196,6 +226,11 @@ void RunReport::write(const std::filesystem::path& dir, const std::optional<Eige
   std::printf("saloam-run: %s\n  %s\n", summary.input.c_str(), summary.mode.c_str());
   std::printf("  %zu scans in %.2f s: %.1f scans/s end to end; %zu mapped, %zu held, %zu degenerate, %zu lagging\n",
               results_.size(), summary.wall_s, scans_per_s, reports_.size(), held, degenerate, lagging);
+  std::printf("  %s\n", describe_filter(results_, json).c_str());
+  if (degenerate * 2 > results_.size()) {
+    std::printf("  most poses are degenerate: the scans constrain too few directions (a scene without structure, "
+                "or a filter 1 that kept too little: see its gates, filter.min_range_m and max_range_m)\n");
+  }
   std::printf("  CPU per scan: reader %.1f ms, odometry thread %.1f ms, mapping thread %.1f ms, helper threads %.1f ms "
               "(bound on two free cores: %.1f scans/s)\n",
               reader_cpu_ms, odometry_cpu_ms, mapping_cpu_ms, helper_cpu_ms, bound);
