@@ -371,12 +371,8 @@ void Daemon::warn_on_counters() {
       const std::uint64_t wrong_size = counters_.wrong_size.load();
       const std::uint64_t bad_bank_id = counters_.bad_bank_id.load();
       const std::uint64_t bad_azimuth = counters_.bad_azimuth.load();
-      // Data packets arrive and none decodes: most likely another sensor than the configured one
-      // (an HDL-32E or VLP-16 sends other sizes and bank ids).
-      const std::string hint =
-          counters_.accepted.load() == 0 && wrong_size + bad_bank_id + bad_azimuth > 0
-              ? fmt::format("; none decoded as {}: is sensor.model the sensor's?", velodyne::to_string(config_.sensor.model))
-              : "";
+      const std::string model_hint = velodyne::wrong_model_hint(counters_, config_.sensor.model, "sensor.model");
+      const std::string hint = model_hint.empty() ? "" : "; " + model_hint;
       spdlog::warn("{} packets rejected so far: wrong size {}, bad bank id {}, bad azimuth {}, foreign source {}, not "
                    "UDP {}{}{}",
                    rejected, wrong_size, bad_bank_id, bad_azimuth, counters_.foreign_source.load(),

@@ -3,6 +3,10 @@
 
 #include <atomic>
 #include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "drivers/velodyne/model.hpp"
 
 namespace saloam::velodyne {
 
@@ -22,5 +26,12 @@ struct PacketCounters {
 
   static void bump(std::atomic<std::uint64_t>& counter) { counter.fetch_add(1, std::memory_order_relaxed); }
 };
+
+/// Data packets arrived and none decoded: most likely another sensor than the one configured
+/// (an HDL-32E or VLP-16 read as an HDL-64E has other bank ids, or the reverse).
+bool none_decoded(const PacketCounters& counters);
+/// When none_decoded(): "none decoded as MODEL: is OPTION the sensor's?", naming the option that
+/// sets the model ("sensor.model", "--model"); else empty.
+std::string wrong_model_hint(const PacketCounters& counters, Model model, std::string_view option);
 
 }  // namespace saloam::velodyne

@@ -128,6 +128,15 @@ TEST_F(SaloamLabel, DecodedPcapScans) {
   EXPECT_NE(scored.output.find("ground P 100.00 R 100.00 F1 100.00"), std::string::npos) << scored.output;
   EXPECT_NE(scored.output.find("mIoU 100.0"), std::string::npos) << scored.output;
 
+  // Read as another sensor (an HDL-64E), nothing decodes: the error points at --model.
+  SALOAM_REQUIRE_DATA(calib64, "calib_ros_velodyne/64e_utexas.yaml");
+  const ToolRun other = saloam_label("--pcap " + pcap.string() + " --model hdl64e-s2 --calib " + calib64.string() +
+                                     " --out " + dir_.string());
+  EXPECT_NE(other.status, 0);
+  EXPECT_NE(other.output.find("holds no complete scan: none decoded as hdl64e-s2: is --model the sensor's?"),
+            std::string::npos)
+      << other.output;
+
   // Scoring against a sidecar whose first record has the wrong count is refused, naming the scan.
   const fs::path sidecar = dir_ / "truth.labels";
   semantic::LabelSidecarWriter writer(sidecar, {});

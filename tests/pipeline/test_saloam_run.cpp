@@ -147,11 +147,16 @@ TEST(SaloamRun, SemanticModeWithRuleLabelsOnTheRealScans) {
 
 TEST(SaloamRun, RefusesBadInputWithAClearMessage) {
   SALOAM_REQUIRE_DATA(dir, kSequence);
+  SALOAM_REQUIRE_DATA(hdl32e, "pcap_hdl32e_veloview/monterey-first-100-packets.pcap");
+  SALOAM_REQUIRE_DATA(calib64, "calib_ros_velodyne/64e_utexas.yaml");
   const auto out = out_dir("bad");
   const struct {
     std::string args;
     std::string message;
   } cases[] = {
+      // Another sensor's capture (an HDL-32E read as an HDL-64E): no scan, and why.
+      {"--pcap " + hdl32e.string() + " --calib " + calib64.string() + " --model hdl64e-s2 --quiet --out " + out.string(),
+       "gave no scans: none decoded as hdl64e-s2: is --model the sensor's?"},
       {"--out " + out.string(), "exactly one of --kitti and --pcap"},
       {"--kitti " + dir.string() + " --mode fancy --out " + out.string(), "'fancy' is not semantic or geometric"},
       {"--kitti " + dir.string() + " --labels learned --out " + out.string(), "'learned' is not gt, rules or none"},

@@ -184,6 +184,11 @@ TEST_F(DecodeTool, BadInputFailsWithAClearMessage) {
       {{"--pcap", p, "--model", "hdl32e", "--calib", c, "--format", "xyz"}, "'xyz' is not csv, ply, pcd, kitti or none"},
       {{"--pcap", p, "--model", "hdl32e", "--calib", c, "--return", "both"}, "both"},
       {{"--pcap", p, "--model", "hdl32e", "--calib", c, "--port", "9999", "--format", "none"}, "no packet of"},
+      // Another sensor's packets (an HDL-32E capture read as an HDL-64E) point at --model.
+      {{"--pcap", p, "--model", "hdl64e-s2", "--calib", calib64.string(), "--format", "none"},
+       "decoded as hdl64e-s2 (filter '(udp dst port 2368)"},
+      {{"--pcap", p, "--model", "hdl64e-s2", "--calib", calib64.string(), "--format", "none"},
+       "): is --model the sensor's?"},
       {{"--pcap", p, "--calib", c}, "--model is required"},
   };
   for (const Case& k : cases) {

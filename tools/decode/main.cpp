@@ -111,8 +111,9 @@ int run(const Options& options) {
   print_counters(counters);
   std::printf("pcap: %s\n", source::summarize(pcap.stats()).c_str());
   if (counters.accepted.load() == 0) {
-    std::fprintf(stderr, "saloam-decode: error: no packet of %s decoded as %s (filter '%s')\n", options.pcap.c_str(),
-                 std::string(velodyne::to_string(model)).c_str(), pcap.filter_expression().c_str());
+    std::fprintf(stderr, "saloam-decode: error: no packet of %s decoded as %s (filter '%s')%s\n", options.pcap.c_str(),
+                 std::string(velodyne::to_string(model)).c_str(), pcap.filter_expression().c_str(),
+                 velodyne::none_decoded(counters) ? ": is --model the sensor's?" : "");
     return 1;
   }
   return 0;

@@ -65,7 +65,10 @@ int run_pcap(const PcapOptions& o, const labeller::LabellerConfig& config) {
   fmt::print("{}: {}; {} packets decoded, {} wrong size, {} bad bank id, {} bad azimuth; {} partial scans dropped\n",
              o.pcap, source::summarize(source.stats()), counters.accepted.load(), counters.wrong_size.load(),
              counters.bad_bank_id.load(), counters.bad_azimuth.load(), assembler.partial_scans_dropped());
-  if (summary.scans() == 0) throw std::runtime_error(fmt::format("'{}' holds no complete scan", o.pcap));
+  if (summary.scans() == 0) {
+    const std::string hint = velodyne::wrong_model_hint(counters, model, "--model");
+    throw std::runtime_error(fmt::format("'{}' holds no complete scan{}", o.pcap, hint.empty() ? "" : ": " + hint));
+  }
   summary.print();
   return 0;
 }

@@ -279,7 +279,9 @@ int run_all(const Options& given) {
     saloam::map::write_map(points, out_dir / "map.ply", saloam::map::MapFormat::kPly);
   }
   if (report.results() == 0) {
-    std::fprintf(stderr, "saloam-run: error: %s gave no scans\n", summary.input.c_str());
+    const std::string why = source->why_no_scans();
+    std::fprintf(stderr, "saloam-run: error: %s gave no scans%s\n", summary.input.c_str(),
+                 why.empty() ? "" : (": " + why).c_str());
     return 1;
   }
   report.write(out_dir, T_cam_lidar, summary);

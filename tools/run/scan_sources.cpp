@@ -178,4 +178,8 @@ std::string PcapScans::warning() const {
                      config_.pcap.string(), cut_short);
 }
 
+std::string PcapScans::why_no_scans() const {
+  return velodyne::wrong_model_hint(counters_, velodyne::parse_model(config_.model), "--model");
+}
+
 }  // namespace saloam::run

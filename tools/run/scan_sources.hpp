@@ -31,6 +31,8 @@ class ScanSource {
   virtual std::string describe() const = 0;
   /// At the end: what the user must know about the input (a capture cut short), or empty.
   virtual std::string warning() const { return {}; }
+  /// When the input gave no scan: why, if the source can tell (another sensor's packets), or empty.
+  virtual std::string why_no_scans() const { return {}; }
 };
 
 enum class KittiLabels { kGroundTruth, kNone };
@@ -85,6 +87,7 @@ class PcapScans final : public ScanSource {
   std::size_t expected_scans() const override { return 0; }
   std::string describe() const override;
   std::string warning() const override;
+  std::string why_no_scans() const override;
   const velodyne::PacketCounters& counters() const { return counters_; }
 
  private:
