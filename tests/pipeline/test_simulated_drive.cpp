@@ -156,6 +156,21 @@ TEST_F(SimulatedDrive, BothModesStartAtSpeedOnTheHighway) {
   }
 }
 
+// The outputs' folders are made when missing; bad options are refused with the value as given.
+TEST_F(SimulatedDrive, TheSimulatorMakesItsOutputFolders) {
+  const auto nested = dir_ / "new" / "folder";
+  const Command sim = run(test::bin_file("saloam-sim").string() + " -o " + (nested / "short.pcap").string() +
+                          " --duration 0.3 --quiet");
+  ASSERT_EQ(sim.status, 0) << sim.output;
+  for (const char* file : {"short.pcap", "short.labels", "short.gt_kitti.txt", "short.gt_tum.txt"}) {
+    EXPECT_TRUE(std::filesystem::exists(nested / file)) << file;
+  }
+  const Command rpm = run(test::bin_file("saloam-sim").string() + " -o " + (dir_ / "rpm.pcap").string() +
+                          " --rpm 10 --duration 0.3 --quiet");
+  EXPECT_NE(rpm.status, 0);
+  EXPECT_NE(rpm.output.find("rpm 10 is outside the HDL-64E's 300..1200"), std::string::npos) << rpm.output;
+}
+
 TEST_F(SimulatedDrive, TwoRunsGiveTheSamePoses) {
   ASSERT_EQ(sim_.status, 0) << sim_.output;
   const std::string options = "--mode semantic --map-format none --labels " + (dir_ / "drive.labels").string();

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <fmt/format.h>
+
 #ifndef SALOAM_CONFIG_DIR
 #define SALOAM_CONFIG_DIR "config"
 #endif
@@ -22,7 +24,7 @@ Sensor::Sensor(const SensorConfig& config) : config_(config) {
   }
   velodyne::require_return_mode(config.model, config.return_mode);
   if (!(config.rpm >= 300.0 && config.rpm <= 1200.0)) {
-    throw std::invalid_argument("simulator: rpm " + std::to_string(config.rpm) + " is outside the HDL-64E's 300..1200");
+    throw std::invalid_argument(fmt::format("simulator: rpm {} is outside the HDL-64E's 300..1200", config.rpm));
   }
   const auto path = config.calibration.empty() ? nominal_calibration_path(config.model) : config.calibration;
   calibration_ = velodyne::load_calibration(path);
