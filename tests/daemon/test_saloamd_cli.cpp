@@ -109,8 +109,9 @@ TEST(SaloamdCli, AShortLosslessReplayHadASensor) {
   SALOAM_REQUIRE_DATA(calibration, "calib_ros_velodyne/32db.yaml");
   const auto folder = test_folder("cli-short-replay-input");
   const auto config = folder / "saloamd.yaml";
-  std::ofstream(config) << "can:\n  enabled: false\nudp:\n  destination: \"127.0.0.1\"\n  pose_port: " << free_udp_port()
-                        << "\n  status_port: " << free_udp_port() << "\nsensor:\n  model: hdl32e\n  calibration: \""
+  std::ofstream(config) << "can:\n  enabled: false\nudp:\n  destination: \"127.0.0.1\"\n  pose_port: "
+                        << free_udp_port() << "\n  status_port: " << free_udp_port()
+                        << "\nsensor:\n  model: hdl32e\n  calibration: \""
                         << calibration.string() << "\"\n";
   const auto run = saloamd({"--config", config.string(), "--pcap", capture.string(), "--rate", "max"}, "short-replay");
   EXPECT_EQ(run.status, 0) << run.err;

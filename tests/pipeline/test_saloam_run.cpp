@@ -155,7 +155,8 @@ TEST(SaloamRun, RefusesBadInputWithAClearMessage) {
     std::string message;
   } cases[] = {
       // Another sensor's capture (an HDL-32E read as an HDL-64E): no scan, and why.
-      {"--pcap " + hdl32e.string() + " --calib " + calib64.string() + " --model hdl64e-s2 --quiet --out " + out.string(),
+      {"--pcap " + hdl32e.string() + " --calib " + calib64.string() + " --model hdl64e-s2 --quiet --out " +
+           out.string(),
        "gave no scans: none decoded as hdl64e-s2: is --model the sensor's?"},
       {"--out " + out.string(), "exactly one of --kitti and --pcap"},
       {"--kitti " + dir.string() + " --mode fancy --out " + out.string(), "'fancy' is not semantic or geometric"},

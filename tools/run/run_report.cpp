@@ -59,10 +59,12 @@ std::string describe_filter(const std::vector<pipeline::ScanResult>& results, nl
                                     f.unlabeled,  f.unknown_label,    f.moving,    f.tiny_movable_cluster};
     for (std::size_t i = 0; i < dropped.size(); ++i) dropped[i].second += counts[i];
   }
-  const auto percent = [input](std::uint64_t n) { return input == 0 ? 0.0 : 100.0 * static_cast<double>(n) / static_cast<double>(input); };
+  const auto percent = [input](std::uint64_t n) {
+    return input == 0 ? 0.0 : 100.0 * static_cast<double>(n) / static_cast<double>(input);
+  };
   json["filter_kept_percent"] = percent(kept);
-  std::string text = fmt::format("filter 1: kept {:.1f} % of {:.0f} points a scan", percent(kept),
-                                 results.empty() ? 0.0 : static_cast<double>(input) / static_cast<double>(results.size()));
+  const double per_scan = results.empty() ? 0.0 : static_cast<double>(input) / static_cast<double>(results.size());
+  std::string text = fmt::format("filter 1: kept {:.1f} % of {:.0f} points a scan", percent(kept), per_scan);
   std::string reasons;
   for (const auto& [reason, count] : dropped) {
     json["filter_dropped_percent"][reason] = percent(count);

@@ -28,7 +28,10 @@ void make_folders_for(std::initializer_list<const std::filesystem::path*> files)
     if (file->empty() || folder.empty()) continue;
     std::error_code error;
     std::filesystem::create_directories(folder, error);
-    if (error) throw std::runtime_error(folder.string() + ": cannot make the folder for " + file->string() + ": " + error.message());
+    if (error) {
+      throw std::runtime_error(folder.string() + ": cannot make the folder for " + file->string() + ": " +
+                               error.message());
+    }
   }
 }
 
