@@ -126,6 +126,16 @@ template <typename T>
 void YamlReader::read(const std::string& key, T& value, T min, T max) {
   const auto node = take(key);
   if (!node) return;
+  // An integer too large for the key's type (a port of 70000) is out of range, not "not an
+  // integer": read it wide first, so that the message gives the range.
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+    long long wide = 0;
+    if (node->IsScalar() && YAML::convert<long long>::decode(*node, wide) &&
+        (wide < static_cast<long long>(min) || (max <= std::numeric_limits<long long>::max() &&
+                                                wide > static_cast<long long>(max)))) {
+      throw ConfigError(where(key, *node) + ": " + show(wide) + " is outside [" + show(min) + ", " + show(max) + "]");
+    }
+  }
   const T candidate = convert<T>(key, *node);
   if (candidate < min || candidate > max) {
     throw ConfigError(where(key, *node) + ": " + show(candidate) + " is outside [" + show(min) + ", " + show(max) + "]");

@@ -59,6 +59,12 @@ class ConfigVisitor {
       override;                                                                                               \
   [[noreturn]] void fail(std::string_view key, const std::string& message) const override;
 
+/// A range gate given as two keys, `min_range_m` and `max_range_m`: each within its own bounds,
+/// and the pair must leave something between them (a gate that keeps nothing is refused,
+/// naming the second key).
+void range_gate(ConfigVisitor& v, float& min_range_m, float min_low, float min_high, std::string_view min_doc,
+                float& max_range_m, float max_low, float max_high, std::string_view max_doc);
+
 /// An enum bound as a choice of names: `names` lists every (name, value) pair.
 template <typename E>
 struct EnumName {

@@ -96,8 +96,8 @@ void bind_input(ConfigVisitor& v, InputConfig& c) {
 }
 
 void bind_decoder(ConfigVisitor& v, velodyne::DecoderConfig& c) {
-  v.value("min_range_m", c.min_range_m, 0.0F, 10.0F, "Returns nearer than this are dropped (sensor cover, roof), m");
-  v.value("max_range_m", c.max_range_m, 1.0F, 131.0F, "Returns farther than this are dropped, m");
+  range_gate(v, c.min_range_m, 0.0F, 10.0F, "Returns nearer than this are dropped (sensor cover, roof), m",
+             c.max_range_m, 1.0F, 131.0F, "Returns farther than this are dropped, m");
   enum_choice(v, "intensity", c.intensity, kIntensity,
               "Focal-distance unit of the intensity correction: the manual's (cm) or the ROS driver's (m)");
   v.value("follow_packet_return_mode", c.follow_packet_return_mode,

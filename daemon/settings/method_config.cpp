@@ -12,8 +12,8 @@ void bind_degeneracy(ConfigVisitor& v, odometry::DegeneracyConfig& c);
 
 void bind_filter(ConfigVisitor& v, preprocess::FilterConfig& c) {
   v.value("drop_unlabeled", c.drop_unlabeled, "Drop points labelled unlabeled (0)");
-  v.value("min_range_m", c.min_range_m, 0.0F, 50.0F, "Nearer points are the ego vehicle and are dropped, m");
-  v.value("max_range_m", c.max_range_m, 1.0F, 131.0F, "Farther points are dropped, m");
+  range_gate(v, c.min_range_m, 0.0F, 50.0F, "Nearer points are the ego vehicle and are dropped, m", c.max_range_m, 1.0F,
+             131.0F, "Farther points are dropped, m");
   v.value("keep_second_returns", c.keep_second_returns, "Dual return: also keep the last returns");
   v.value("movable_cluster_tolerance_m", c.movable_cluster_tolerance_m, 0.05F, 5.0F,
           "Labels without motion: movable points closer than this form one cluster, m");
@@ -150,8 +150,8 @@ void bind_mapping(ConfigVisitor& v, pipeline::PipelineConfig& p) {
             [&](ConfigVisitor& s) { bind_dynamic_filter(s, c.dynamic); });
   v.section("visibility", "The range image filter 2 reads.", [&](ConfigVisitor& s) {
     s.value("azimuth_bin_deg", c.visibility.azimuth_bin_deg, 0.01F, 10.0F, "Column width, deg");
-    s.value("min_range_m", c.visibility.min_range_m, 0.0F, 50.0F, "Closer returns are ignored, m");
-    s.value("max_range_m", c.visibility.max_range_m, 1.0F, 200.0F, "Farther returns are ignored, m");
+    range_gate(s, c.visibility.min_range_m, 0.0F, 50.0F, "Closer returns are ignored, m", c.visibility.max_range_m,
+               1.0F, 200.0F, "Farther returns are ignored, m");
     s.value("elevation_sample_stride", c.visibility.elevation_sample_stride, 1U, 1000U,
             "Every n-th return of a ring estimates the ring's elevation");
   });

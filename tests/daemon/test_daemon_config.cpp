@@ -114,6 +114,23 @@ TEST(DaemonConfig, OutOfRangeIsRefused) {
   EXPECT_EQ(error_of("input:\n  ring_packets: 1000\n"), "bad.yaml: input.ring_packets (line 2): must be a power of two");
   EXPECT_EQ(error_of("mapping:\n  dynamic_filter:\n    min_supported_fraction: 2\n"),
             "bad.yaml: mapping.dynamic_filter.min_supported_fraction (line 3): 2 is outside [0, 1]");
+  // An integer too large or negative for a 16-bit port is out of range, not "not an integer".
+  EXPECT_EQ(error_of("udp:\n  pose_port: 70000\n"), "bad.yaml: udp.pose_port (line 2): 70000 is outside [1, 65535]");
+  EXPECT_EQ(error_of("udp:\n  pose_port: -1\n"), "bad.yaml: udp.pose_port (line 2): -1 is outside [1, 65535]");
+}
+
+// A range gate whose far end is not beyond its near end would keep no point: refused, naming
+// the far end, in each of the three gates (decoder, filter 1, filter 2's image).
+TEST(DaemonConfig, ARangeGateThatKeepsNothingIsRefused) {
+  EXPECT_EQ(error_of("odometry:\n  filter:\n    min_range_m: 50\n    max_range_m: 10\n"),
+            "bad.yaml: odometry.filter.max_range_m (line 4): 10 m is not beyond min_range_m (50 m): the gate would "
+            "keep nothing");
+  EXPECT_EQ(error_of("decoder:\n  min_range_m: 5\n  max_range_m: 5\n"),
+            "bad.yaml: decoder.max_range_m (line 3): 5 m is not beyond min_range_m (5 m): the gate would keep nothing");
+  EXPECT_NE(error_of("mapping:\n  visibility:\n    min_range_m: 30\n    max_range_m: 20\n")
+                .find("mapping.visibility.max_range_m (line 4): 20 m is not beyond min_range_m (30 m)"),
+            std::string::npos);
+  EXPECT_NO_THROW((void)parse_config("odometry:\n  filter:\n    min_range_m: 2\n    max_range_m: 100\n"));
 }
 
 TEST(DaemonConfig, BadChoiceIsRefused) {
