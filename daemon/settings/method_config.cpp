@@ -1,5 +1,7 @@
 #include "daemon/settings/method_config.hpp"
 
+#include <fmt/format.h>
+
 namespace saloam::settings {
 namespace {
 
@@ -28,6 +30,10 @@ void bind_features(ConfigVisitor& v, features::FeatureConfig& c) {
   v.value("max_sharp_per_sector", c.max_sharp_per_sector, 1U, 1000U, "Sharp edges per sector");
   v.value("max_edges_per_sector", c.max_edges_per_sector, 1U, 10000U, "Less-sharp edges per sector, sharp included");
   v.value("max_flat_per_sector", c.max_flat_per_sector, 1U, 1000U, "Flat points per sector");
+  if (v.loading() && c.max_sharp_per_sector > c.max_edges_per_sector) {
+    v.fail("max_sharp_per_sector", fmt::format("{} is more than max_edges_per_sector ({}), which counts the sharp "
+                                               "edges too", c.max_sharp_per_sector, c.max_edges_per_sector));
+  }
   v.value("curvature_threshold_m2", c.curvature_threshold_m2, 1e-6F, 100.0F,
           "Curvature above: edge, below: plane, m^2");
   v.value("suppression_gap_m2", c.suppression_gap_m2, 1e-6F, 100.0F,

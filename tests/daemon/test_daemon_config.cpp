@@ -133,6 +133,13 @@ TEST(DaemonConfig, ARangeGateThatKeepsNothingIsRefused) {
   EXPECT_NO_THROW((void)parse_config("odometry:\n  filter:\n    min_range_m: 2\n    max_range_m: 100\n"));
 }
 
+// More sharp edges per sector than edges in all (which count the sharp ones) contradicts itself.
+TEST(DaemonConfig, MoreSharpEdgesThanEdgesIsRefused) {
+  EXPECT_EQ(error_of("odometry:\n  features:\n    max_sharp_per_sector: 30\n    max_edges_per_sector: 20\n"),
+            "bad.yaml: odometry.features.max_sharp_per_sector (line 3): 30 is more than max_edges_per_sector (20), "
+            "which counts the sharp edges too");
+}
+
 TEST(DaemonConfig, BadChoiceIsRefused) {
   EXPECT_EQ(error_of("sensor:\n  model: hdl128\n"),
             "bad.yaml: sensor.model (line 2): 'hdl128' is not one of: hdl64e-s2, hdl64e-s2.1, hdl64e-s3, hdl32e, vlp16");
