@@ -1,1 +1,2 @@
 saloam_add_test(test_number_checks SOURCES test_number_checks.cpp LIBS saloam_cli LABELS asan)
+saloam_add_test(test_output_folders SOURCES test_output_folders.cpp LIBS saloam_cli)

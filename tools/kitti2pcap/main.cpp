@@ -7,6 +7,7 @@
 #include <exception>
 
 #include "tools/cli/number_checks.hpp"
+#include "tools/cli/output_folders.hpp"
 #include "tools/kitti2pcap/convert.hpp"
 
 int main(int argc, char** argv) {
@@ -60,6 +61,7 @@ int main(int argc, char** argv) {
   if (std::filesystem::is_directory(sequence / "labels")) config.labels_dir = sequence / "labels";
   if (std::filesystem::exists(sequence / "times.txt")) config.times_file = sequence / "times.txt";
   try {
+    saloam::cli::make_output_folders({config.pcap});  // the calibration, motion and labels go next to it
     const ConvertReport report = convert(config);
     auto pct = [](std::size_t n, std::size_t of) { return of ? 100.0 * static_cast<double>(n) / static_cast<double>(of) : 0.0; };
     auto line = [&](const ScanReport& s) {

@@ -6,34 +6,18 @@
 
 #include <cstdio>
 #include <exception>
-#include <initializer_list>
 #include <iostream>
-#include <stdexcept>
 #include <string>
 
 #include <unistd.h>
 
 #include "tools/cli/number_checks.hpp"
+#include "tools/cli/output_folders.hpp"
 #include "tools/sim/simulator.hpp"
 
 namespace {
 
 using namespace saloam;
-
-// Each output's folder is made if missing (as saloam-decode and saloam-label make theirs), so
-// that `-o runs/today/drive.pcap` works; a folder that cannot be made is an error naming it.
-void make_folders_for(std::initializer_list<const std::filesystem::path*> files) {
-  for (const std::filesystem::path* file : files) {
-    const std::filesystem::path folder = file->parent_path();
-    if (file->empty() || folder.empty()) continue;
-    std::error_code error;
-    std::filesystem::create_directories(folder, error);
-    if (error) {
-      throw std::runtime_error(folder.string() + ": cannot make the folder for " + file->string() + ": " +
-                               error.message());
-    }
-  }
-}
 
 std::filesystem::path sibling(const std::filesystem::path& pcap, const std::string& suffix) {
   auto path = pcap;
@@ -151,8 +135,8 @@ int main(int argc, char** argv) {
     out.scans.labels = labels.empty() ? sim::sidecar_path_for(pcap) : labels;
     out.scans.gt_kitti = gt_kitti.empty() ? sibling(pcap, ".gt_kitti.txt") : gt_kitti;
     out.scans.gt_tum = gt_tum.empty() ? sibling(pcap, ".gt_tum.txt") : gt_tum;
-    make_folders_for({&out.pcap, &out.scans.labels, &out.scans.gt_kitti, &out.scans.gt_tum, &out.scans.preview_png,
-                      &out.scans.map_png});
+    cli::make_output_folders({out.pcap, out.scans.labels, out.scans.gt_kitti, out.scans.gt_tum, out.scans.preview_png,
+                              out.scans.map_png});
     sim::DriveSimulator simulator(config);
     // On a terminal the progress line rewrites itself every second; into a log, a line every 10 s.
     const bool terminal = isatty(fileno(stderr)) != 0;
