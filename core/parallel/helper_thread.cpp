@@ -53,6 +53,7 @@ const cpu_set_t& process_cpus() {
 void set_other_cpus_idle(bool idle) { cpus_idle.store(idle, std::memory_order_relaxed); }
 bool other_cpus_idle() { return cpus_idle.load(std::memory_order_relaxed); }
 std::chrono::microseconds helper_spin() { return other_cpus_idle() ? HelperThread::kRealTimeSpin : HelperThread::kSpin; }
+int process_cpu_count() { return CPU_COUNT(&process_cpus()); }
 
 void HelperThread::release_cpus(pthread_t helper) {
   steered_ = false;
@@ -64,7 +65,7 @@ HelperThread::HelperThread(std::string name, bool background)
     : name_(std::move(name)),
       background_(background),
       // Polling on one CPU would only keep the other side from running.
-      polls_(!background && CPU_COUNT(&process_cpus()) >= 2),
+      polls_(!background && process_cpu_count() >= 2),
       thread_([this] { loop(); }) {}
 
 std::chrono::microseconds HelperThread::spin() const { return polls_ ? helper_spin() : std::chrono::microseconds{0}; }

@@ -112,6 +112,8 @@ void set_other_cpus_idle(bool idle);
 bool other_cpus_idle();
 /// How long the helpers that poll do so before they sleep, as other_cpus_idle() says.
 std::chrono::microseconds helper_spin();
+/// The CPUs this process may run on (a unit's CPUAffinity= or taskset sets them), read once.
+int process_cpu_count();
 
 /// Runs `on_helper` on `helper` and `here` on the calling thread, and returns when both are
 /// done (rethrowing the first failure, the caller's own first). Without a helper (nullptr), or

@@ -71,9 +71,9 @@ class Daemon {
   /// Stops every stage. `drain`: the pipeline works through what it holds (the end of a
   /// capture: mapping's last scans reach the map); else it skips it (a signal: within a second).
   void shutdown(const std::string& reason, bool drain = false);
-  /// Writes the snapshot given, or else the joined pipeline's map.
   /// map.path, under $STATE_DIRECTORY when relative and systemd gives one.
   std::filesystem::path map_path() const;
+  /// Writes the snapshot given, or else the joined pipeline's map.
   void save_map(const char* why, const std::vector<map::ExportedPoint>* snapshot = nullptr);
   /// Stalls (logged on change) and the watchdog ping.
   void check_progress(std::int64_t now_ns);

@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 #include <type_traits>
+#include <utility>
 
 namespace saloam::config {
 namespace {
@@ -126,20 +127,22 @@ template <typename T>
 void YamlReader::read(const std::string& key, T& value, T min, T max) {
   const auto node = take(key);
   if (!node) return;
+  const auto outside = [&](const auto& given) {
+    return ConfigError(where(key, *node) + ": " + show(given) + " is outside [" + show(min) + ", " + show(max) + "]");
+  };
   // An integer too large for the key's type (a port of 70000) is out of range, not "not an
-  // integer": read it wide first, so that the message gives the range.
+  // integer": read it wide first, so that the message gives the range. (A number beyond long
+  // long, or not an integer, goes on to the type's own conversion and its message.)
   if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
     long long wide = 0;
-    if (node->IsScalar() && YAML::convert<long long>::decode(*node, wide) &&
-        (wide < static_cast<long long>(min) || (max <= std::numeric_limits<long long>::max() &&
-                                                wide > static_cast<long long>(max)))) {
-      throw ConfigError(where(key, *node) + ": " + show(wide) + " is outside [" + show(min) + ", " + show(max) + "]");
+    if (node->IsScalar() && YAML::convert<long long>::decode(*node, wide)) {
+      if (std::cmp_less(wide, min) || std::cmp_greater(wide, max)) throw outside(wide);
+      value = static_cast<T>(wide);
+      return;
     }
   }
   const T candidate = convert<T>(key, *node);
-  if (candidate < min || candidate > max) {
-    throw ConfigError(where(key, *node) + ": " + show(candidate) + " is outside [" + show(min) + ", " + show(max) + "]");
-  }
+  if (candidate < min || candidate > max) throw outside(candidate);
   value = candidate;
 }
 

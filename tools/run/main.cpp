@@ -9,7 +9,6 @@
 #include <memory>
 #include <optional>
 
-#include <sched.h>
 #include <unistd.h>
 #ifndef SALOAM_JEMALLOC
 #include <malloc.h>  // mallopt
@@ -19,6 +18,7 @@
 
 #include "core/labeller/label_source_factory.hpp"
 #include "core/map/map_export.hpp"
+#include "core/parallel/helper_thread.hpp"
 #include "core/trajectory/kitti_io.hpp"
 #include "daemon/settings/daemon_config.hpp"
 #include "tools/run/run_report.hpp"
@@ -118,14 +118,6 @@ std::string chosen_labels(const Options& o) {
   return !o.kitti.empty() && o.mode == "semantic" ? "gt" : "none";
 }
 
-// The CPUs this process may run on.
-int usable_cpus() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) != 0) return 1;
-  return CPU_COUNT(&set);
-}
-
 // --stage-threads: the threads of each stage (labeller, odometry, mapping), or none for the
 // config's. Lockstep with the rule-based labeller keeps the reader, odometry and mapping threads
 // all busy; on at most three CPUs they fill them, and a stage's helper only adds its hand-overs:
@@ -137,7 +129,9 @@ std::optional<std::uint32_t> stage_threads(const Options& o) {
   if (o.stage_threads != "auto") {
     throw CLI::ValidationError("--stage-threads", fmt::format("'{}' is not auto, config, 1 or 2", o.stage_threads));
   }
-  if (o.pipeline_mode == "lockstep" && chosen_labels(o) == "rules" && usable_cpus() <= 3) return 1U;
+  if (o.pipeline_mode == "lockstep" && chosen_labels(o) == "rules" && saloam::parallel::process_cpu_count() <= 3) {
+    return 1U;
+  }
   return std::nullopt;
 }
 
