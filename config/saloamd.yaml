@@ -120,6 +120,16 @@ labels:
   # labeller's own thread names the segments, which cuts the latency; same labels). Range: 1 to
   # 2. Default: 2.
   threads: 2
+  # labels.source rules: the scan is labelled in parts, each an arc of azimuth from the scan's
+  # first firing, labelled with part_margin_deg of the returns either side of it: the parts
+  # before the last while the rest of the scan arrives, so that the pose waits for the last part
+  # only. Where each part ends, degrees, increasing; "" = the whole scan at its end. With the
+  # cut behind the vehicle (18000), each part and its margins must take in straight ahead (180)
+  # or behind (0 or 360), where the road is seeded. Default: "150 310".
+  parts_deg: "150 310"
+  # labels.source rules: returns either side of a part labelled with it, degrees (a segment that
+  # reaches past them is named from the part it shows). Range: 0 to 90. Default: 20.
+  part_margin_deg: 20
 
 # The method's first half: filter 1, features, scan-to-scan odometry (docs/odometry.md).
 odometry:

@@ -7,8 +7,24 @@
 namespace saloam::labeller {
 
 void RuleBasedSource::label(const Scan& scan, semantic::ScanLabels& out) {
-  labeller_.label(scan, out.words);
+  if (arriving_ != scan.sequence) sectors_.start();
+  arriving_.reset();
+  sectors_.finish(scan, out.words);
   out.carries_motion = false;
+}
+
+void RuleBasedSource::label_arrived(const Scan& arrived) {
+  if (arrived.points.empty()) return;
+  if (arriving_ != arrived.sequence) {
+    sectors_.start();
+    arriving_ = arrived.sequence;
+  }
+  try {
+    sectors_.label_arrived(arrived, arrived.points.size());
+  } catch (...) {
+    arriving_.reset();  // label() starts the scan again
+    throw;
+  }
 }
 
 std::string_view to_string(LabelSourceKind kind) {

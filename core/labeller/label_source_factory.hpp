@@ -6,23 +6,33 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <string_view>
 
 #include "core/labeller/labeller.hpp"
+#include "core/labeller/sector_labelling.hpp"
 #include "core/semantic/label_source.hpp"
 
 namespace saloam::labeller {
 
-/// Runs the rule-based labeller; its labels carry no motion.
+/// Runs the rule-based labeller, on the whole scan or in parts (SectorLabelling); its labels
+/// carry no motion.
 class RuleBasedSource final : public semantic::LabelSource {
  public:
-  explicit RuleBasedSource(const LabellerConfig& config = {}) : labeller_(config) {}
+  explicit RuleBasedSource(const LabellerConfig& config = {}, SectorConfig sectors = {})
+      : sectors_(config, std::move(sectors)) {}
   void label(const Scan& scan, semantic::ScanLabels& out) override;
+  /// A scan still arriving: `arrived` holds its first points (and its sequence). Labels the
+  /// parts that lie within them; label() of the same scan then labels only the rest (the same
+  /// labels as without this call).
+  void label_arrived(const Scan& arrived);
   std::string_view name() const override { return "rule-based"; }
-  const RuleBasedLabeller& labeller() const { return labeller_; }
+  const RuleBasedLabeller& labeller() const { return sectors_.labeller(); }
+  const SectorLabelling& sectors() const { return sectors_; }
 
  private:
-  RuleBasedLabeller labeller_;
+  SectorLabelling sectors_;
+  std::optional<std::uint64_t> arriving_;  // sequence of the scan label_arrived() started
 };
 
 enum class LabelSourceKind : std::uint8_t {

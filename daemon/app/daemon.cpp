@@ -103,6 +103,10 @@ Daemon::Daemon(settings::DaemonConfig config)
   }
   decoder_ = std::make_unique<velodyne::Decoder>(c.sensor.model, c.sensor.return_mode, calibration_, c.decoder);
   labeller_ = make_scan_labeller(c);
+  // In real time the labeller labels a scan's parts as they arrive. Lossless, the scans come as
+  // fast as it labels them: nothing to overlap, and the hand-overs would only add copies.
+  arriving_ = std::make_unique<ArrivingPoints>(
+      mode_.lossless ? std::vector<std::uint32_t>{} : labeller_->arrived_wanted_at_cdeg(), c.assembler.reserve_points);
 
   if (mode_.replay) {
     source::PcapSourceConfig pcap = c.input.pcap;
@@ -142,9 +146,10 @@ Daemon::Daemon(settings::DaemonConfig config)
   decoding.lossless = mode_.lossless;
   decoding.poll_stalls = !mode_.lossless;
   decoder_stage_ = std::make_unique<DecoderStage>(packets_, decoder_bell_, receiver_control_, *decoder_, counters_, scans_,
-                                                  spare_buffers_, labels_bell_, decoder_events_, decoder_control_, decoding);
-  label_stage_ = std::make_unique<LabelStage>(scans_, spare_buffers_, labels_bell_, decoder_control_, *labeller_, *pipeline_,
-                                              labels_events_, labels_control_);
+                                                  spare_buffers_, *arriving_, labels_bell_, decoder_events_,
+                                                  decoder_control_, decoding);
+  label_stage_ = std::make_unique<LabelStage>(scans_, spare_buffers_, *arriving_, labels_bell_, decoder_control_,
+                                              *labeller_, *pipeline_, labels_events_, labels_control_);
   // Latency needs host receive stamps: live packets, or a paced (restamped) replay.
   publisher_stage_ = std::make_unique<PublisherStage>(*pipeline_, publisher_bell_, labels_control_, *label_stage_,
                                                       can_.get(), udp_.get(),
@@ -472,6 +477,12 @@ void Daemon::log_run_latency() const {
   if (labels.total() != 0) {
     spdlog::info("labels thread per scan (wall time, labels {}): {}", udp_pose::to_string(labeller_->source()),
                  run_percentiles(labels));
+  }
+  status::LatencySnapshot arrived;
+  label_stage_->arrived_label_time().snapshot(arrived);
+  if (arrived.total() != 0) {
+    spdlog::info("labels thread while a scan arrives, per hand-over (wall time, {} handed over, {} lost): {}",
+                 arriving_->pieces_handed(), arriving_->pieces_lost(), run_percentiles(arrived));
   }
   status::LatencySnapshot odometry;
   latency.odometry.snapshot(odometry);

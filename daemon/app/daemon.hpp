@@ -99,6 +99,7 @@ class Daemon {
   logging::EventQueue receiver_events_, decoder_events_, labels_events_, publisher_events_;
   StageControl receiver_control_, decoder_control_, labels_control_, publisher_control_;
   std::unique_ptr<ScanLabeller> labeller_;
+  std::unique_ptr<ArrivingPoints> arriving_;  // decoder -> labeller, while a scan arrives
   std::unique_ptr<pipeline::Pipeline> pipeline_;
   std::unique_ptr<can::CanPublisher> can_;
   std::unique_ptr<udp_pose::UdpPublisher> udp_;

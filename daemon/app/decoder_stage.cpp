@@ -14,8 +14,8 @@ constexpr std::chrono::milliseconds kIdleWait{20};
 
 DecoderStage::DecoderStage(PacketRing& packets, Doorbell& own_bell, const StageControl& upstream,
                            velodyne::Decoder& decoder, velodyne::PacketCounters& counters, ScanQueue& scans,
-                           SpareBuffers& spares, Doorbell& consumer, logging::EventQueue& events,
-                           StageControl& control, DecoderStageConfig config)
+                           SpareBuffers& spares, ArrivingPoints& arriving, Doorbell& consumer,
+                           logging::EventQueue& events, StageControl& control, DecoderStageConfig config)
     : packets_(&packets),
       own_bell_(&own_bell),
       upstream_(&upstream),
@@ -23,6 +23,7 @@ DecoderStage::DecoderStage(PacketRing& packets, Doorbell& own_bell, const StageC
       counters_(&counters),
       scans_(&scans),
       spares_(&spares),
+      arriving_(&arriving),
       consumer_(&consumer),
       events_(&events),
       control_(&control),
@@ -78,6 +79,8 @@ void DecoderStage::run(std::stop_token stop) {
       ++n;
       if (decoder_->decode(packet, *decoded, *counters_) == velodyne::PacketStatus::kAccepted) {
         assembler_->push(*decoded, *counters_);
+        const Scan* open = assembler_->open_scan();
+        if (open != nullptr && arriving_->after_packet(*open)) consumer_->ring();
       }
     }
     if (n > 0) continue;

@@ -11,6 +11,7 @@
 
 #include "core/ring/spsc_ring.hpp"
 #include "core/scan/scan.hpp"
+#include "daemon/app/arriving_points.hpp"
 #include "daemon/app/doorbell.hpp"
 #include "daemon/app/receiver.hpp"
 #include "daemon/app/stage_control.hpp"
@@ -37,9 +38,10 @@ struct DecoderStageConfig {
 class DecoderStage {
  public:
   /// `upstream`: the receiver's control (its finished flag ends this stage once the ring is empty).
+  /// `arriving`: where the open scan's points go while it is assembled (see ArrivingPoints).
   DecoderStage(PacketRing& packets, Doorbell& own_bell, const StageControl& upstream, velodyne::Decoder& decoder,
-               velodyne::PacketCounters& counters, ScanQueue& scans, SpareBuffers& spares, Doorbell& consumer,
-               logging::EventQueue& events, StageControl& control, DecoderStageConfig config);
+               velodyne::PacketCounters& counters, ScanQueue& scans, SpareBuffers& spares, ArrivingPoints& arriving,
+               Doorbell& consumer, logging::EventQueue& events, StageControl& control, DecoderStageConfig config);
 
   void start();
   void stop() { thread_.stop(); }
@@ -61,6 +63,7 @@ class DecoderStage {
   velodyne::PacketCounters* counters_;
   ScanQueue* scans_;
   SpareBuffers* spares_;
+  ArrivingPoints* arriving_;
   std::vector<LidarPoint> spare_;  // popped from spares_, handed to the assembler
   Doorbell* consumer_;
   logging::EventQueue* events_;

@@ -7,11 +7,12 @@
 
 namespace saloam::app {
 
-LabelStage::LabelStage(ScanQueue& scans, SpareBuffers& spares, Doorbell& own_bell, const StageControl& upstream,
-                       ScanLabeller& labeller, pipeline::Pipeline& pipeline, logging::EventQueue& events,
-                       StageControl& control)
+LabelStage::LabelStage(ScanQueue& scans, SpareBuffers& spares, ArrivingPoints& arriving, Doorbell& own_bell,
+                       const StageControl& upstream, ScanLabeller& labeller, pipeline::Pipeline& pipeline,
+                       logging::EventQueue& events, StageControl& control)
     : scans_(scans),
       spares_(&spares),
+      arriving_(&arriving),
       own_bell_(&own_bell),
       upstream_(&upstream),
       labeller_(&labeller),
@@ -29,15 +30,34 @@ LabelSource LabelStage::label_source_of(std::uint64_t scan_sequence) const {
   return static_cast<LabelSource>(sources_[scan_sequence % kSourceHistory].load(std::memory_order_relaxed));
 }
 
+void LabelStage::label_arrived() {
+  if (!arriving_->take(arrived_)) return;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    labeller_->label_arrived(arrived_);
+  } catch (const std::exception& e) {
+    // label() of this scan labels it again from its start; counted and logged there if it fails too.
+    events_->push(logging::EventCode::kLabelError, static_cast<std::int64_t>(arrived_.sequence), 0, e.what());
+  }
+  arrived_label_time_.record_ns(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count());
+}
+
 void LabelStage::run(std::stop_token stop) {
   name_this_thread("saloam-labels");
   pipeline::ScanInput input;
   while (!stop.stop_requested()) {
     control_->beat(stop, *events_);
     const bool upstream_done = upstream_->finished();
+    // A whole scan first: its pose waits. The parts of the next one can wait until then.
     if (!scans_.try_pop(input.scan)) {
+      if (!arriving_->empty_approx()) {
+        label_arrived();
+        continue;
+      }
       if (upstream_done) break;
-      own_bell_->wait(std::chrono::milliseconds(20), [this] { return !scans_.empty_approx(); });
+      own_bell_->wait(std::chrono::milliseconds(20),
+                      [this] { return !scans_.empty_approx() || !arriving_->empty_approx(); });
       continue;
     }
     LabelSource source = LabelSource::kNone;

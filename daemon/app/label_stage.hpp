@@ -18,8 +18,11 @@ namespace saloam::app {
 class LabelStage {
  public:
   /// `spares`: where the point buffers the pipeline hands back go, for the decoder to refill.
-  LabelStage(ScanQueue& scans, SpareBuffers& spares, Doorbell& own_bell, const StageControl& upstream,
-             ScanLabeller& labeller, pipeline::Pipeline& pipeline, logging::EventQueue& events, StageControl& control);
+  /// `arriving`: the points of the scan being assembled, for the labeller's parts that have
+  /// arrived (taken whenever no whole scan waits).
+  LabelStage(ScanQueue& scans, SpareBuffers& spares, ArrivingPoints& arriving, Doorbell& own_bell,
+             const StageControl& upstream, ScanLabeller& labeller, pipeline::Pipeline& pipeline,
+             logging::EventQueue& events, StageControl& control);
 
   void start();
   void stop() { thread_.stop(); }
@@ -31,11 +34,16 @@ class LabelStage {
   /// Wall time of each scan's labelling (the labeller, or reading the sidecar): the part of the
   /// pose's latency before odometry.
   const status::LatencyHistogram& label_time() const { return label_time_; }
+  /// Wall time of each hand-over's labelling while its scan arrives (off the pose's path).
+  const status::LatencyHistogram& arrived_label_time() const { return arrived_label_time_; }
 
  private:
   void run(std::stop_token stop);
+  void label_arrived();
   ScanQueue& scans_;
   SpareBuffers* spares_;
+  ArrivingPoints* arriving_;
+  Scan arrived_;  // the scan being assembled, so far
   Doorbell* own_bell_;
   const StageControl* upstream_;
   ScanLabeller* labeller_;
@@ -48,6 +56,7 @@ class LabelStage {
   std::array<std::atomic<std::uint8_t>, kSourceHistory> sources_{};
   std::atomic<std::uint8_t> last_source_{0};
   status::LatencyHistogram label_time_;
+  status::LatencyHistogram arrived_label_time_;
   StageThread thread_;  // last: stopped before the members its loop uses are destroyed
 };
 

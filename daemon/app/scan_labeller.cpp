@@ -21,30 +21,54 @@ class NoLabels final : public ScanLabeller {
   LabelSource source() const override { return LabelSource::kNone; }
 };
 
-/// A core/semantic label source; its words are swapped out (no copy, no allocation once the
-/// buffers coming back from the pipeline have grown to the scan size).
-class SourceLabels final : public ScanLabeller {
+/// The label sidecar of a simulated capture; its words are swapped out (no copy, no allocation
+/// once the buffers coming back from the pipeline have grown to the scan size). Its records
+/// follow the capture scan by scan, so it has no warm-up.
+class SidecarFile final : public ScanLabeller {
  public:
-  SourceLabels(std::unique_ptr<semantic::LabelSource> source, LabelSource kind) : source_(std::move(source)), kind_(kind) {}
+  explicit SidecarFile(std::unique_ptr<semantic::SidecarLabels> source) : source_(std::move(source)) {}
   LabelSource label(const Scan& scan, std::vector<std::uint32_t>& words, preprocess::LabelKind& kind) override {
     labels_.words.swap(words);
     source_->label(scan, labels_);
     labels_.words.swap(words);
     kind = labels_.carries_motion ? preprocess::LabelKind::kWithMotion : preprocess::LabelKind::kWithoutMotion;
-    return kind_;
+    return LabelSource::kSidecar;
   }
-  LabelSource source() const override { return kind_; }
+  LabelSource source() const override { return LabelSource::kSidecar; }
+
+ private:
+  std::unique_ptr<semantic::SidecarLabels> source_;
+  semantic::ScanLabels labels_;
+};
+
+/// The rule-based labeller, which labels the parts of a scan that have arrived while the rest
+/// still does.
+class RuleLabels final : public ScanLabeller {
+ public:
+  explicit RuleLabels(const settings::DaemonConfig& config)
+      : rules_([&config] {
+          labeller::LabellerConfig labeller;
+          labeller.threads = config.labels.threads;
+          return labeller;
+        }(),
+               labeller::SectorConfig{labeller::parse_core_ends_deg(config.labels.parts_deg),
+                                      config.labels.part_margin_deg}) {}
+  LabelSource label(const Scan& scan, std::vector<std::uint32_t>& words, preprocess::LabelKind& kind) override {
+    labels_.words.swap(words);
+    rules_.label(scan, labels_);
+    labels_.words.swap(words);
+    kind = preprocess::LabelKind::kWithoutMotion;
+    return LabelSource::kRules;
+  }
+  void label_arrived(const Scan& arrived) override { rules_.label_arrived(arrived); }
+  std::vector<std::uint32_t> arrived_wanted_at_cdeg() const override { return rules_.sectors().ready_at_cdeg(); }
+  LabelSource source() const override { return LabelSource::kRules; }
   void warm_up(const Scan& scan, std::vector<std::uint32_t>& words, preprocess::LabelKind& kind) override {
-    if (kind_ == LabelSource::kRules) {
-      label(scan, words, kind);
-    } else {
-      ScanLabeller::warm_up(scan, words, kind);  // the sidecar reads its records scan by scan
-    }
+    label(scan, words, kind);
   }
 
  private:
-  std::unique_ptr<semantic::LabelSource> source_;
-  LabelSource kind_;
+  labeller::RuleBasedSource rules_;
   semantic::ScanLabels labels_;
 };
 
@@ -63,7 +87,7 @@ std::unique_ptr<ScanLabeller> make_sidecar(const settings::DaemonConfig& config)
                                           "is {}",
                                           path.string(), cut, config.assembler.cut_azimuth_cdeg));
   }
-  return std::make_unique<SourceLabels>(std::move(sidecar), LabelSource::kSidecar);
+  return std::make_unique<SidecarFile>(std::move(sidecar));
 }
 
 }  // namespace
@@ -104,11 +128,7 @@ std::unique_ptr<ScanLabeller> make_scan_labeller(const settings::DaemonConfig& c
     case settings::LabelKind::kNone:
       return std::make_unique<NoLabels>();
     case settings::LabelKind::kRules:
-      return std::make_unique<SourceLabels>(std::make_unique<labeller::RuleBasedSource>([&config] {
-        labeller::LabellerConfig labeller;
-        labeller.threads = config.labels.threads;
-        return labeller;
-      }()), LabelSource::kRules);
+      return std::make_unique<RuleLabels>(config);
     case settings::LabelKind::kSidecar:
       return make_sidecar(config);
   }

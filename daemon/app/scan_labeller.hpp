@@ -23,6 +23,13 @@ class ScanLabeller {
   /// on unlabelled).
   virtual LabelSource label(const Scan& scan, std::vector<std::uint32_t>& words, preprocess::LabelKind& kind) = 0;
   virtual LabelSource source() const = 0;
+  /// A scan still arriving: `arrived` holds its first points. A labeller that labels in parts
+  /// labels those that have arrived; label() of the same scan then does the rest, with the
+  /// same labels as without this call.
+  virtual void label_arrived(const Scan& arrived) { (void)arrived; }
+  /// Azimuths past a scan's first firing (0.01 deg, increasing) at which label_arrived() has
+  /// work: where the decoder hands over the points so far. Empty: never.
+  virtual std::vector<std::uint32_t> arrived_wanted_at_cdeg() const { return {}; }
   /// Before the first scan: a labeller that keeps per-point buffers labels `scan` (as large as
   /// the sensor's largest, warm_up_scan()) into `words` and `kind`, so that the first real
   /// scans do not pay for growing and first touching those buffers (the pipeline then warms

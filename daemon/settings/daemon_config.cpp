@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <limits>
+#include <stdexcept>
 
+#include "core/labeller/sector_labelling.hpp"
 #include "daemon/settings/method_config.hpp"
 #include "daemon/settings/yaml_visitors.hpp"
 #include "drivers/source/ipv4.hpp"
@@ -176,6 +178,23 @@ void bind(ConfigVisitor& v, DaemonConfig& c) {
     s.value("threads", c.labels.threads, 1U, 2U,
             "labels.source rules: threads per scan (2: a helper thread names the ground while the labeller's "
             "own thread names the segments, which cuts the latency; same labels)");
+    s.value("parts_deg", c.labels.parts_deg,
+            "labels.source rules: the scan is labelled in parts, each an arc of azimuth from the scan's first "
+            "firing, labelled with part_margin_deg of the returns either side of it: the parts before the last "
+            "while the rest of the scan arrives, so that the pose waits for the last part only. Where each part "
+            "ends, degrees, increasing; \"\" = the whole scan at its end. With the cut behind the vehicle (18000), "
+            "each part and its margins must take in straight ahead (180) or behind (0 or 360), where the road is "
+            "seeded");
+    s.value("part_margin_deg", c.labels.part_margin_deg, 0.0F, 90.0F,
+            "labels.source rules: returns either side of a part labelled with it, degrees (a segment that reaches "
+            "past them is named from the part it shows)");
+    if (s.loading()) {
+      try {
+        labeller::parse_core_ends_deg(c.labels.parts_deg);
+      } catch (const std::invalid_argument& e) {
+        s.fail("parts_deg", fmt::format("'{}': {}", c.labels.parts_deg, e.what()));
+      }
+    }
   });
   v.section("odometry", "The method's first half: filter 1, features, scan-to-scan odometry (docs/odometry.md).",
             [&](ConfigVisitor& s) { bind_odometry(s, c.method.odometry); });

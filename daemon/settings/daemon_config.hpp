@@ -55,6 +55,9 @@ struct LabelsConfig {
   LabelKind kind = LabelKind::kRules;
   std::string sidecar;  ///< label sidecar of a simulated capture (relative to the config file)
   std::uint32_t threads = 2;  ///< rules: threads the labeller uses (labeller::LabellerConfig::threads)
+  /// rules: where each part's core ends, degrees from a scan's first firing (labeller::SectorConfig)
+  std::string parts_deg = "150 310";
+  float part_margin_deg = 20.0F;  ///< rules: context either side of a part's core, degrees
 };
 
 /// When the pipeline may drop scans.

@@ -67,6 +67,8 @@ class ScanAssembler {
   /// (cleared, capacity kept) instead of a fresh allocation, whose ~5 MB of untouched pages
   /// would otherwise be faulted in point by point on the packet thread.
   void recycle(std::vector<LidarPoint>&& points);
+  /// The scan being assembled (its points so far), or nullptr between scans.
+  const Scan* open_scan() const { return open_ ? &scan_ : nullptr; }
   /// A recycled buffer waits for the next scan.
   bool has_spare() const { return spare_points_.capacity() > 0; }
 
