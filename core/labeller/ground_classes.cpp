@@ -120,7 +120,7 @@ void GroundClassifier::find_curbs(const range_image::RangeImage& image, std::spa
 // not ground, terrain or a curb; kOpen: may become road; kRoad), so that each step reads one
 // array instead of four.
 void GroundClassifier::grow_road(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
-                                 std::span<const std::uint8_t> terrain) {
+                                 std::span<const std::uint8_t> terrain, std::span<const std::uint8_t> road_seeds) {
   const std::size_t n = image.point_count();
   state_.resize(n);
   std::uint8_t* const state = state_.data();
@@ -146,6 +146,13 @@ void GroundClassifier::grow_road(const range_image::RangeImage& image, std::span
         level_[i] = image.z(i);
         queue[tail++] = i;
       }
+    }
+  }
+  for (std::size_t i = 0; i < road_seeds.size(); ++i) {
+    if (road_seeds[i] != 0 && state[i] == kOpen) {
+      state[i] = kRoad;
+      level_[i] = image.z(static_cast<std::uint32_t>(i));
+      queue[tail++] = static_cast<std::uint32_t>(i);
     }
   }
   const float ring_gap2 = config_.ring_max_gap_m * config_.ring_max_gap_m;
@@ -185,7 +192,8 @@ void GroundClassifier::grow_road(const range_image::RangeImage& image, std::span
 }
 
 void GroundClassifier::classify(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
-                                std::span<const std::uint8_t> rough, std::vector<std::uint16_t>& ground_class) {
+                                std::span<const std::uint8_t> rough, std::span<const std::uint8_t> road_seeds,
+                                std::vector<std::uint16_t>& ground_class) {
   const std::size_t n = image.point_count();
   ground_class.resize(n);
   const int rows = image.rows();
@@ -201,7 +209,7 @@ void GroundClassifier::classify(const range_image::RangeImage& image, std::span<
     const int rg = rough_counts_.window(r0, r1, image.column(i), config_.terrain_half_columns);
     terrain_[i] = g > 0 && static_cast<float>(rg) >= config_.terrain_min_fraction * static_cast<float>(g);
   }
-  grow_road(image, ground, terrain_);
+  grow_road(image, ground, terrain_, road_seeds);
   for (std::uint32_t i : image.order()) {
     if (!ground[i]) continue;
     ground_class[i] = terrain_[i] ? semantic::kTerrain : (state_[i] == kRoad ? semantic::kRoad : semantic::kSidewalk);

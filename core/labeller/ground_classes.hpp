@@ -47,9 +47,11 @@ class GroundClassifier {
   /// Per point of the last find_curbs(): 1 for a curb return.
   std::span<const std::uint8_t> curbs() const { return curb_; }
   /// ground_class[i] for points with ground[i] != 0 (others untouched); rough[i] marks ground
-  /// returns whose ring roughness is that of foliage.
+  /// returns whose ring roughness is that of foliage; road_seeds[i] (empty, or per point) ones
+  /// the road grows from besides those ahead and behind.
   void classify(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
-                std::span<const std::uint8_t> rough, std::vector<std::uint16_t>& ground_class);
+                std::span<const std::uint8_t> rough, std::span<const std::uint8_t> road_seeds,
+                std::vector<std::uint16_t>& ground_class);
 
  private:
   /// One part's working arrays of find_curbs(), for one ring at a time.
@@ -60,7 +62,7 @@ class GroundClassifier {
     std::vector<std::vector<float>> z_max, z_min;  ///< sparse tables of z (z_max[0]: z itself)
   };
   void grow_road(const range_image::RangeImage& image, std::span<const std::uint8_t> ground,
-                 std::span<const std::uint8_t> terrain);
+                 std::span<const std::uint8_t> terrain, std::span<const std::uint8_t> road_seeds);
 
   static constexpr std::uint8_t kClosed = 0, kOpen = 1, kRoad = 2;
 

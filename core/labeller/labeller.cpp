@@ -277,9 +277,15 @@ void RuleBasedLabeller::find_vehicles_on_the_road() {
 // counting sort: within a ring the firing order is the azimuth order), which makes those reads
 // sequential and cuts the labeller's time by a quarter. The labels are the same: every stage
 // walks the image's order, which the grouping does not change.
-void RuleBasedLabeller::label(const Scan& scan, std::vector<semantic::LabelWord>& out) {
+void RuleBasedLabeller::label(const Scan& scan, std::vector<semantic::LabelWord>& out,
+                              std::span<const std::uint8_t> road_seeds) {
   auto t = Clock::now();
   group_by_ring(scan);
+  road_seeds_.clear();
+  if (!road_seeds.empty()) {
+    road_seeds_.resize(scan.points.size());
+    for (std::size_t j = 0; j < road_seeds.size(); ++j) road_seeds_[image_index_[j]] = road_seeds[j];
+  }
   double group_ms = ms_since(t);
   label_grouped(scan, grouped_labels_);
   t = Clock::now();
@@ -315,7 +321,7 @@ void RuleBasedLabeller::label_grouped(const Scan& scan, std::vector<semantic::La
   clustering_.cluster(image_, mask_, clusters_);
   parallel::fork_join(
       helper_.get(), [&] { name_segments(); },
-      [&] { ground_classifier_.classify(image_, ground_result_.ground, ground_rough_, ground_class_); });
+      [&] { ground_classifier_.classify(image_, ground_result_.ground, ground_rough_, road_seeds_, ground_class_); });
   find_vehicles_on_the_road();
   timings_.segments_ms = ms_since(t);
 

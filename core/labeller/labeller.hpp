@@ -105,7 +105,9 @@ class RuleBasedLabeller {
 
   /// One label word per point of `scan` (semantic id; instance id = segment for movable
   /// classes). Reuses its storage: no allocation once buffers have grown to the scan size.
-  void label(const Scan& scan, std::vector<semantic::LabelWord>& out);
+  /// `road_seeds` (empty, or one per point): points known to be road (labelled so with more of
+  /// the scan around them), from which the road grows as from the returns ahead and behind.
+  void label(const Scan& scan, std::vector<semantic::LabelWord>& out, std::span<const std::uint8_t> road_seeds = {});
 
   const LabellerTimings& timings() const { return timings_; }
   // The intermediate results of the last call, for tools and tests: indexed like the scan's
@@ -159,6 +161,7 @@ class RuleBasedLabeller {
   GroundClassifier ground_classifier_;
   std::vector<std::uint8_t> ground_rough_;
   std::vector<std::uint16_t> ground_class_;
+  std::vector<std::uint8_t> road_seeds_;  // label()'s, indexed like the image
   LabellerTimings timings_;
 };
 

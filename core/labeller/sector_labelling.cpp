@@ -58,8 +58,8 @@ SectorLabelling::SectorLabelling(const LabellerConfig& labeller, SectorConfig se
 
 void SectorLabelling::start() {
   done_ = 0;
-  parts_at_finish_ = 0;
   next_instance_ = 1;
+  timings_ = {};
 }
 
 std::vector<std::uint32_t> SectorLabelling::ready_at_cdeg() const {
@@ -91,6 +91,7 @@ void SectorLabelling::finish(const Scan& scan, std::vector<semantic::LabelWord>&
   parts_at_finish_ = part_count() - done_;
   if (part_count() == 1) {  // the whole scan: no copy
     labeller_.label(scan, out);
+    timings_ = labeller_.timings();
     done_ = 1;
     return;
   }
@@ -119,16 +120,26 @@ void SectorLabelling::label_part(const Scan& scan, std::size_t part, std::size_t
   part_scan_.device_stamp_ns = scan.device_stamp_ns;
   part_scan_.points.clear();
   part_index_.clear();
+  road_seeds_.clear();
+  labels_.resize(arrived, semantic::make_label(semantic::kUnlabeled));
   for (std::size_t j = 0; j < arrived; ++j) {
     const std::uint32_t offset = azimuth_from_start_cdeg(scan, j);
     if ((offset >= context_begin && offset < context_end) || (last && offset < margin_cdeg_)) {
       part_scan_.points.push_back(scan.points[j]);
       part_index_.push_back(static_cast<std::uint32_t>(j));
+      // The road an earlier part found in this one's margins grows on into it: seeded only
+      // ahead and behind, a part's road would otherwise stop at its edges.
+      road_seeds_.push_back(semantic::semantic_id(labels_[j]) == semantic::kRoad ? 1 : 0);
     }
   }
-  labels_.resize(arrived, semantic::make_label(semantic::kUnlabeled));
   if (part_scan_.points.empty()) return;
-  labeller_.label(part_scan_, part_labels_);
+  labeller_.label(part_scan_, part_labels_, road_seeds_);
+  const LabellerTimings& t = labeller_.timings();
+  timings_.group_ms += t.group_ms;
+  timings_.range_image_ms += t.range_image_ms;
+  timings_.ground_ms += t.ground_ms;
+  timings_.segments_ms += t.segments_ms;
+  timings_.classify_ms += t.classify_ms;
   // Instance ids (movable segments) numbered on from the previous part's.
   std::uint32_t top = 0;
   for (std::size_t k = 0; k < part_index_.size(); ++k) {

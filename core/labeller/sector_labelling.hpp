@@ -21,7 +21,7 @@ struct SectorConfig {
   /// Where each part's core ends, degrees of azimuth from the scan's first firing, increasing;
   /// the last part's core runs to the end of the scan. Empty: the whole scan in one part.
   std::vector<float> core_ends_deg;
-  float margin_deg = 30.0F;  ///< context either side of a core
+  float margin_deg = 20.0F;  ///< context either side of a core
 };
 
 /// "150 310" -> {150, 310}; "" -> {} (the whole scan). Throws std::invalid_argument saying what
@@ -49,6 +49,8 @@ class SectorLabelling {
   /// labelled: where handing over the scan's points so far is worth it.
   std::vector<std::uint32_t> ready_at_cdeg() const;
   const RuleBasedLabeller& labeller() const { return labeller_; }
+  /// The labeller's time per stage over every part of the last scan (since start()).
+  const LabellerTimings& timings() const { return timings_; }
   /// Parts labelled in the last finish() (those not done while the scan arrived).
   std::size_t parts_at_finish() const { return parts_at_finish_; }
 
@@ -64,7 +66,9 @@ class SectorLabelling {
   Scan part_scan_;
   std::vector<std::uint32_t> part_index_;  // scan index of part_scan_'s point k
   std::vector<semantic::LabelWord> part_labels_;
+  std::vector<std::uint8_t> road_seeds_;  // per point of part_scan_: road in an earlier part
   std::vector<semantic::LabelWord> labels_;  // the scan's, filled part by part
+  LabellerTimings timings_;
 };
 
 }  // namespace saloam::labeller

@@ -1,5 +1,6 @@
 // Small parts of saloamd's wiring: the atomic file (old or new content, never a part), the
-// doorbell (no lost wake-up between two threads), signals as a file descriptor, thread CPU.
+// doorbell (no lost wake-up between two threads), signals as a file descriptor, the points of
+// an arriving scan handed to the labeller, thread CPU.
 
 #include <gtest/gtest.h>
 
@@ -13,6 +14,7 @@
 #include "core/ring/spsc_ring.hpp"
 #include "core/labeller/label_source_factory.hpp"
 #include "core/semantic/semantic_class.hpp"
+#include "daemon/app/arriving_points.hpp"
 #include "daemon/app/atomic_file.hpp"
 #include "daemon/app/builtin_calibration.hpp"
 #include "daemon/app/scan_labeller.hpp"
@@ -135,6 +137,79 @@ TEST(WarmUpScan, IsAFullRevolutionOfGroundAndWall) {
   EXPECT_GT(wall, 20000U);
   EXPECT_GT(static_cast<double>(ground_right) / static_cast<double>(ground), 0.9);
   EXPECT_GT(static_cast<double>(wall_right) / static_cast<double>(wall), 0.9);
+}
+
+// Firings 1 deg apart from behind the vehicle (18000), two points each, up to `to_deg` past the
+// first; after each, the decoder's hand-over. Returns how many pieces it handed over.
+int sweep(Scan& open, ArrivingPoints& arriving, int to_deg) {
+  int handed = 0;
+  const int from_deg = open.points.empty() ? 0 : (azimuth_from_start_cdeg(open, open.points.size() - 1) / 100) + 1;
+  for (int deg = from_deg; deg <= to_deg; ++deg) {
+    for (int k = 0; k < 2; ++k) {
+      LidarPoint p;
+      p.azimuth_cdeg = static_cast<std::uint16_t>((18000 + deg * 100) % 36000);
+      p.x_m = static_cast<float>(open.points.size());
+      open.points.push_back(p);
+    }
+    handed += arriving.after_packet(open) ? 1 : 0;
+  }
+  return handed;
+}
+
+TEST(ArrivingPoints, HandsOverTheScanSoFarAtEachAzimuth) {
+  ArrivingPoints arriving({9000, 27000}, 1000);
+  ASSERT_TRUE(arriving.enabled());
+  Scan open;
+  open.sequence = 7;
+  Scan arrived;
+  EXPECT_EQ(sweep(open, arriving, 89), 0);
+  EXPECT_EQ(sweep(open, arriving, 90), 1);  // the firing at 90 deg passes the first azimuth
+  ASSERT_TRUE(arriving.take(arrived));
+  EXPECT_EQ(arrived.sequence, 7U);
+  EXPECT_EQ(arrived.points.size(), open.points.size());
+  EXPECT_EQ(sweep(open, arriving, 359), 1);
+  ASSERT_TRUE(arriving.take(arrived));
+  ASSERT_EQ(arrived.points.size(), 2U * 271U);  // up to the firing at 270 deg
+  for (std::size_t j = 0; j < arrived.points.size(); ++j) EXPECT_EQ(arrived.points[j].x_m, open.points[j].x_m);
+  EXPECT_FALSE(arriving.take(arrived));  // nothing more
+  EXPECT_EQ(arriving.pieces_handed(), 2U);
+
+  Scan next;  // the next scan starts over
+  next.sequence = 8;
+  EXPECT_EQ(sweep(next, arriving, 100), 1);
+  ASSERT_TRUE(arriving.take(arrived));
+  EXPECT_EQ(arrived.sequence, 8U);
+  EXPECT_EQ(arrived.points.size(), 2U * 91U);  // up to the firing at 90 deg
+
+  ArrivingPoints off({}, 1000);
+  EXPECT_FALSE(off.enabled());
+  Scan any;
+  EXPECT_EQ(sweep(any, off, 359), 0);
+}
+
+// Neither side waits: a full queue loses the piece, and the rest of that scan is not handed to
+// the labeller as if nothing were missing.
+TEST(ArrivingPoints, ALostPieceLeavesTheRestOfItsScanOut) {
+  ArrivingPoints arriving({9000, 27000}, 1000);  // room for 4 pieces
+  std::vector<Scan> scans(4);
+  for (std::uint64_t s = 0; s < 2; ++s) {
+    scans[s].sequence = s;
+    EXPECT_EQ(sweep(scans[s], arriving, 359), 2);
+  }
+  scans[2].sequence = 2;
+  EXPECT_EQ(sweep(scans[2], arriving, 100), 0);  // full: lost
+  EXPECT_EQ(arriving.pieces_lost(), 1U);
+  Scan arrived;
+  EXPECT_TRUE(arriving.take(arrived));           // scan 0, first piece: room for one
+  EXPECT_EQ(sweep(scans[2], arriving, 359), 1);  // scan 2, second piece
+  for (int k = 0; k < 3; ++k) EXPECT_TRUE(arriving.take(arrived)) << k;  // scans 0 and 1
+  EXPECT_EQ(arrived.sequence, 1U);
+  EXPECT_FALSE(arriving.take(arrived));  // scan 2's second piece: its first is missing
+  scans[3].sequence = 3;
+  EXPECT_EQ(sweep(scans[3], arriving, 100), 1);
+  EXPECT_TRUE(arriving.take(arrived));
+  EXPECT_EQ(arrived.sequence, 3U);
+  EXPECT_EQ(arrived.points.size(), 2U * 91U);
 }
 
 TEST(ThreadCpu, ListsNamedThreadsOfThisProcess) {

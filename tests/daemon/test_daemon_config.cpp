@@ -140,6 +140,16 @@ TEST(DaemonConfig, MoreSharpEdgesThanEdgesIsRefused) {
             "which counts the sharp edges too");
 }
 
+TEST(DaemonConfig, LabelPartsThatAreNotIncreasingAnglesAreRefused) {
+  EXPECT_EQ(error_of("labels:\n  parts_deg: \"310 150\"\n"),
+            "bad.yaml: labels.parts_deg (line 2): '310 150': part ends must increase within (0, 360) degrees, 0.01 "
+            "deg apart at least");
+  EXPECT_EQ(error_of("labels:\n  parts_deg: \"150 north\"\n"),
+            "bad.yaml: labels.parts_deg (line 2): '150 north': 'north' is not a number of degrees");
+  EXPECT_EQ(error_of("labels:\n  part_margin_deg: 120\n"),
+            "bad.yaml: labels.part_margin_deg (line 2): 120 is outside [0, 90]");
+}
+
 TEST(DaemonConfig, BadChoiceIsRefused) {
   EXPECT_EQ(error_of("sensor:\n  model: hdl128\n"),
             "bad.yaml: sensor.model (line 2): 'hdl128' is not one of: hdl64e-s2, hdl64e-s2.1, hdl64e-s3, hdl32e, vlp16");

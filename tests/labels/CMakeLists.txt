@@ -2,6 +2,7 @@ saloam_add_test(test_label_sources SOURCES test_label_sources.cpp LIBS saloam_la
 saloam_add_benchmark(bench_labeller SOURCES bench_labeller.cpp LIBS saloam_labeller saloam_kitti)
 target_compile_definitions(bench_labeller PRIVATE SALOAM_DEFAULT_DATA_DIR="${SALOAM_DATA_DIR}")
 saloam_add_test(test_labeller_parts SOURCES test_labeller_parts.cpp LIBS saloam_labeller LABELS asan tsan)
+saloam_add_test(test_sector_labelling SOURCES test_sector_labelling.cpp LIBS saloam_labeller LABELS asan)
 saloam_add_test(test_range_image SOURCES test_range_image.cpp LIBS saloam_range_image Eigen3::Eigen LABELS asan tsan)
 saloam_add_test(test_labeller_kitti SOURCES test_labeller_kitti.cpp LIBS saloam_labeller saloam_kitti)
 saloam_add_test(test_saloam_label SOURCES test_saloam_label.cpp LIBS saloam_semantic saloam_kitti DEPENDS saloam-label)

@@ -25,6 +25,8 @@ struct PcapOptions {
   std::uint16_t port = 2368;
   std::uint16_t cut_azimuth_cdeg = 18000;
   std::string truth_sidecar;        ///< label sidecar to score against; empty = none
+  std::string parts_deg;            ///< labeller::parse_core_ends_deg; empty = the whole scan
+  float part_margin_deg = 20.0F;
   std::string out;                  ///< directory: NNNNNN.label per scan
   bool per_scan = false;
   bool confusion = false;

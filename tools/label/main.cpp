@@ -7,7 +7,10 @@
 #include <fmt/core.h>
 
 #include <exception>
+#include <stdexcept>
+#include <string>
 
+#include "core/labeller/sector_labelling.hpp"
 #include "core/parallel/helper_thread.hpp"
 #include "tools/cli/number_checks.hpp"
 #include "tools/label/label_modes.hpp"
@@ -43,6 +46,24 @@ int main(int argc, char** argv) {
       ->needs(pcap_opt);
   app.add_option("--truth-sidecar", pcap.truth_sidecar, "label sidecar of the capture, to score against")
       ->check(CLI::ExistingFile)
+      ->needs(pcap_opt);
+  app.add_option("--parts", pcap.parts_deg,
+                 "label each scan in parts as saloamd does (labels.parts_deg), e.g. \"150 310\": where each part "
+                 "ends, degrees from the scan's first firing (default: the whole scan at once)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            try {
+              labeller::parse_core_ends_deg(text);
+            } catch (const std::invalid_argument& e) {
+              return std::string(e.what());
+            }
+            return std::string();
+          },
+          "DEG_LIST"))
+      ->needs(pcap_opt);
+  app.add_option("--part-margin", pcap.part_margin_deg, "with --parts: context either side of a part, degrees")
+      ->check(CLI::Range(0.0F, 90.0F))
+      ->capture_default_str()
       ->needs(pcap_opt);
   app.add_option("--sensor-height", sensor_height_m, "LiDAR height above the road, m (default 1.723, KITTI)")
       ->check(saloam::cli::positive_number());

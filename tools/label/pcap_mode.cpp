@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/kitti/kitti_scan.hpp"
+#include "core/labeller/sector_labelling.hpp"
 #include "core/semantic/precomputed_labels.hpp"
 #include "drivers/source/pcap_source.hpp"
 #include "drivers/velodyne/calibration.hpp"
@@ -38,7 +39,8 @@ int run_pcap(const PcapOptions& o, const labeller::LabellerConfig& config) {
   std::unique_ptr<semantic::SidecarLabels> truth_source;
   if (!o.truth_sidecar.empty()) truth_source = std::make_unique<semantic::SidecarLabels>(o.truth_sidecar);
 
-  labeller::RuleBasedLabeller labeller(config);
+  labeller::SectorLabelling labeller(config, labeller::SectorConfig{labeller::parse_core_ends_deg(o.parts_deg),
+                                                                     o.part_margin_deg});
   LabelSummary summary(o.per_scan, o.confusion);
   std::vector<semantic::LabelWord> labels;
   semantic::ScanLabels truth;

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <stdexcept>
+#include <string>
 
 #include <unistd.h>
 #ifndef SALOAM_JEMALLOC
@@ -45,6 +47,7 @@ struct Options {
   std::string map_format = "both";
   std::string deskew = "auto";
   std::string stage_threads = "auto";
+  std::string label_parts = "config";
   std::size_t first = 0;
   std::size_t count = 0;
   bool no_mapping = false;
@@ -136,12 +139,26 @@ std::optional<std::uint32_t> stage_threads(const Options& o) {
 }
 
 // The rule-based labeller with --labels rules, else none (the scan sources read precomputed
-// labels).
-std::unique_ptr<saloam::semantic::LabelSource> make_labeller(const Options& o, std::uint32_t threads) {
+// labels). In the parts saloamd labels (labels.parts_deg), so that a replay here gives its poses.
+std::unique_ptr<saloam::semantic::LabelSource> make_labeller(const Options& o, const saloam::settings::LabelsConfig& labels) {
   if (chosen_labels(o) != "rules") return nullptr;
   saloam::labeller::LabellerConfig labeller;
-  labeller.threads = threads;
-  return std::make_unique<saloam::labeller::RuleBasedSource>(labeller);
+  labeller.threads = labels.threads;
+  return std::make_unique<saloam::labeller::RuleBasedSource>(
+      labeller, saloam::labeller::SectorConfig{saloam::labeller::parse_core_ends_deg(labels.parts_deg),
+                                               labels.part_margin_deg});
+}
+
+// --label-parts: config (the config's labels.parts_deg), whole, or part ends in degrees.
+std::string label_parts(const Options& o, const std::string& configured) {
+  if (o.label_parts == "config") return configured;
+  if (o.label_parts == "whole") return "";
+  try {
+    saloam::labeller::parse_core_ends_deg(o.label_parts);
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError("--label-parts", fmt::format("'{}': {}", o.label_parts, e.what()));
+  }
+  return o.label_parts;
 }
 
 std::unique_ptr<run::ScanSource> make_source(const Options& o) {
@@ -218,7 +235,8 @@ int run_all(const Options& given) {
   // labels thread does): it labels a scan while odometry works on the one before. On the
   // odometry thread (the pipeline's label source) the two ran in series: 30-31 against 38.7-38.9
   // scans/s on the default drive, the same poses.
-  const std::unique_ptr<saloam::semantic::LabelSource> labeller = make_labeller(o, daemon.labels.threads);
+  daemon.labels.parts_deg = label_parts(o, daemon.labels.parts_deg);
+  const std::unique_ptr<saloam::semantic::LabelSource> labeller = make_labeller(o, daemon.labels);
   saloam::semantic::ScanLabels label_scratch;
   run::RunReport report;
   run::RunSummary summary;
@@ -227,7 +245,10 @@ int run_all(const Options& given) {
       "{} features, labels {}, {} pipeline, mapping {}, dynamic filter 2 {}, deskew {}; threads: {}odometry {}, mapping {}",
       o.mode, chosen_labels(o), o.pipeline_mode, o.no_mapping ? "off" : "on", o.no_dynamic_filter ? "off" : "on",
       config.odometry.odometry.deskew ? "on" : "off",
-      labeller ? fmt::format("labeller {}, ", daemon.labels.threads) : std::string(), config.odometry.threads,
+      labeller ? fmt::format("labeller {} (parts ending at {}), ", daemon.labels.threads,
+                             daemon.labels.parts_deg.empty() ? "the scan's end" : daemon.labels.parts_deg + " deg")
+               : std::string(),
+      config.odometry.threads,
       config.mapping.threads);
   Progress progress(!o.quiet, source->expected_scans());
   const auto start = std::chrono::steady_clock::now();
@@ -312,7 +333,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--config", o.config,
                  "a saloamd config (YAML): the run takes its odometry, mapping and pose sections, the pipeline's "
-                 "queue capacities and labels.threads; the options below set theirs over it")
+                 "queue capacities, labels.threads and labels' parts; the options below set theirs over it")
       ->check(CLI::ExistingFile);
   app.add_option("--mode", o.mode, "semantic (S-ALOAM) or geometric (A-LOAM features) (default: the config's, semantic)");
   app.add_option("--pipeline", o.pipeline_mode,
@@ -327,6 +348,11 @@ int main(int argc, char** argv) {
   app.add_option("--stage-threads", o.stage_threads,
                  "threads of the labeller, odometry and mapping each: 1, 2, config (--config's, 2 without one) or auto "
                  "(1 in lockstep with rule labels on at most 3 CPUs, where the three stages fill them; else config)")
+      ->capture_default_str();
+  app.add_option("--label-parts", o.label_parts,
+                 "with --labels rules: the parts of a scan the labeller labels (saloamd's labels.parts_deg): config "
+                 "(--config's, \"150 310\" without one), whole, or where each part ends, degrees from the scan's "
+                 "first firing (\"150 310\")")
       ->capture_default_str();
   app.add_flag("--no-mapping", o.no_mapping, "odometry only");
   app.add_flag("--no-dynamic-filter", o.no_dynamic_filter, "mapping without dynamic filter 2");
