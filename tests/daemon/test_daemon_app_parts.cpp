@@ -212,6 +212,35 @@ TEST(ArrivingPoints, ALostPieceLeavesTheRestOfItsScanOut) {
   EXPECT_EQ(arrived.points.size(), 2U * 91U);
 }
 
+// The decoder and the labeller on their own threads: whatever the labeller takes is its scan's
+// first points, in order, and the buffers go round without a leak or a race (TSan).
+TEST(ArrivingPoints, TwoThreadsHandOverWholePrefixes) {
+  ArrivingPoints arriving({9000, 27000}, 800);
+  constexpr std::uint64_t kScans = 300;
+  std::atomic<bool> done{false};
+  std::thread decoder([&] {
+    for (std::uint64_t s = 0; s < kScans; ++s) {
+      Scan open;
+      open.sequence = s;
+      sweep(open, arriving, 359);
+    }
+    done.store(true, std::memory_order_release);
+  });
+  Scan arrived;
+  std::uint64_t taken = 0, bad = 0;
+  while (!done.load(std::memory_order_acquire) || !arriving.empty_approx()) {
+    if (!arriving.take(arrived)) continue;
+    ++taken;
+    for (std::size_t j = 0; j < arrived.points.size(); ++j) {
+      if (arrived.points[j].x_m != static_cast<float>(j)) ++bad;
+    }
+  }
+  decoder.join();
+  EXPECT_EQ(bad, 0U);
+  EXPECT_GT(taken, 0U);
+  EXPECT_EQ(arriving.pieces_handed() + arriving.pieces_lost(), 2 * kScans);
+}
+
 TEST(ThreadCpu, ListsNamedThreadsOfThisProcess) {
   std::atomic<bool> stop{false};
   std::thread worker([&] {
