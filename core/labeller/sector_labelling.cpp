@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <charconv>
-#include <string>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace saloam::labeller {
 namespace {

@@ -15,9 +15,17 @@ ArrivingPoints::ArrivingPoints(std::vector<std::uint32_t> hand_over_at_cdeg, std
       pieces_(ring_size(hand_over_at_cdeg_.size()), ring::FullPolicy::kDropNewest),
       spares_(2 * ring_size(hand_over_at_cdeg_.size()), ring::FullPolicy::kDropNewest) {
   if (!enabled()) return;
-  // Buffers for every piece that can be on its way, so that the decoder's thread allocates none.
-  for (std::size_t k = 0; k < ring_size(hand_over_at_cdeg_.size()) + 1; ++k) {
-    std::vector<LidarPoint> points(reserve_points);
+  // A piece holds the firings between two hand-over azimuths: room for the widest such arc of
+  // a full scan, and 10 % more. One buffer for the piece being filled, one on its way and one
+  // being read: the decoder's thread then allocates only when the labeller falls behind.
+  std::uint32_t widest_cdeg = 0, previous = 0;
+  for (std::uint32_t at : hand_over_at_cdeg_) {
+    widest_cdeg = std::max(widest_cdeg, at - previous);
+    previous = at;
+  }
+  const auto piece_points = static_cast<std::size_t>(1.1 * static_cast<double>(reserve_points) * widest_cdeg / 36000.0);
+  for (int k = 0; k < 3; ++k) {
+    std::vector<LidarPoint> points(piece_points);
     points.clear();  // the capacity, touched
     spares_.try_push(std::move(points));
   }

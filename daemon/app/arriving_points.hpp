@@ -26,7 +26,8 @@ struct ScanPiece {
 class ArrivingPoints {
  public:
   /// `hand_over_at_cdeg`: azimuths past a scan's first firing (0.01 deg, increasing); empty:
-  /// nothing is handed over. `reserve_points`: each piece buffer's capacity, made here.
+  /// nothing is handed over. `reserve_points`: a full scan's points, for the piece buffers made
+  /// here.
   ArrivingPoints(std::vector<std::uint32_t> hand_over_at_cdeg, std::size_t reserve_points);
 
   bool enabled() const { return !hand_over_at_cdeg_.empty(); }

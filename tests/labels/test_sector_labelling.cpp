@@ -40,6 +40,20 @@ Scan street_in_firing_order() {
 
 SectorConfig three_parts() { return SectorConfig{{150.0F, 310.0F}, 20.0F}; }
 
+std::vector<semantic::LabelWord> labels_of_whole(const Scan& scan) {
+  labeller::RuleBasedLabeller whole;
+  std::vector<semantic::LabelWord> labels;
+  whole.label(scan, labels);
+  return labels;
+}
+
+std::vector<semantic::LabelWord> labels_in_parts(const Scan& scan, const SectorConfig& sectors) {
+  SectorLabelling parts({}, sectors);
+  std::vector<semantic::LabelWord> labels;
+  parts.label(scan, labels);
+  return labels;
+}
+
 TEST(SectorLabelling, PartsLabelledAsTheScanArrivesAreThoseLabelledAtItsEnd) {
   const Scan scan = street_in_firing_order();
   SectorLabelling at_end({}, three_parts());
@@ -70,26 +84,16 @@ TEST(SectorLabelling, PartsLabelledAsTheScanArrivesAreThoseLabelledAtItsEnd) {
 
 TEST(SectorLabelling, OnePartIsTheWholeScansLabeller) {
   const Scan scan = street_in_firing_order();
-  labeller::RuleBasedLabeller whole;
-  std::vector<semantic::LabelWord> expected;
-  whole.label(scan, expected);
-  SectorLabelling one_part({}, SectorConfig{{}, 20.0F});
-  EXPECT_TRUE(one_part.ready_at_cdeg().empty());
-  std::vector<semantic::LabelWord> labels;
-  one_part.label(scan, labels);
-  EXPECT_EQ(labels, expected);
+  EXPECT_TRUE(SectorLabelling({}, SectorConfig{{}, 20.0F}).ready_at_cdeg().empty());
+  EXPECT_EQ(labels_in_parts(scan, SectorConfig{{}, 20.0F}), labels_of_whole(scan));
 }
 
 // The margins keep what a point's neighbourhood says: the parts name almost every point as the
 // whole scan does (here a car, a pole, a wall and a sidewalk that cross parts' edges).
 TEST(SectorLabelling, PartsNameThePointsAsTheWholeScanDoes) {
   const Scan scan = street_in_firing_order();
-  labeller::RuleBasedLabeller whole;
-  std::vector<semantic::LabelWord> expected;
-  whole.label(scan, expected);
-  SectorLabelling parts({}, three_parts());
-  std::vector<semantic::LabelWord> labels;
-  parts.label(scan, labels);
+  const std::vector<semantic::LabelWord> expected = labels_of_whole(scan);
+  const std::vector<semantic::LabelWord> labels = labels_in_parts(scan, three_parts());
   ASSERT_EQ(labels.size(), expected.size());
   std::size_t same = 0;
   for (std::size_t j = 0; j < labels.size(); ++j) {
@@ -110,12 +114,9 @@ TEST(SectorLabelling, PartsNameThePointsAsTheWholeScanDoes) {
 // whose road in the margin they share seeds its own.
 TEST(SectorLabelling, TheRoadGrowsOnFromPartToPart) {
   const Scan scan = street_in_firing_order();
-  labeller::RuleBasedLabeller whole;
-  std::vector<semantic::LabelWord> expected;
-  whole.label(scan, expected);
-  SectorLabelling parts({}, SectorConfig{{60.0F, 120.0F, 240.0F, 300.0F}, 10.0F});
-  std::vector<semantic::LabelWord> labels;
-  parts.label(scan, labels);
+  const std::vector<semantic::LabelWord> expected = labels_of_whole(scan);
+  const std::vector<semantic::LabelWord> labels =
+      labels_in_parts(scan, SectorConfig{{60.0F, 120.0F, 240.0F, 300.0F}, 10.0F});
   std::size_t road = 0, road_whole = 0;
   for (std::size_t j = 0; j < labels.size(); ++j) {
     const std::uint32_t turned = azimuth_from_start_cdeg(scan, j);

@@ -140,7 +140,8 @@ std::optional<std::uint32_t> stage_threads(const Options& o) {
 
 // The rule-based labeller with --labels rules, else none (the scan sources read precomputed
 // labels). In the parts saloamd labels (labels.parts_deg), so that a replay here gives its poses.
-std::unique_ptr<saloam::semantic::LabelSource> make_labeller(const Options& o, const saloam::settings::LabelsConfig& labels) {
+std::unique_ptr<saloam::semantic::LabelSource> make_labeller(const Options& o,
+                                                             const saloam::settings::LabelsConfig& labels) {
   if (chosen_labels(o) != "rules") return nullptr;
   saloam::labeller::LabellerConfig labeller;
   labeller.threads = labels.threads;
