@@ -208,9 +208,14 @@ void GroundSegmenter::segment(const range_image::RangeImage& image, GroundResult
         fit_bin(image, b, out.reference[static_cast<std::size_t>(inner >= 0 ? inner : b)], scratch, fit);
       }
     };
+    // Split where half of the ring's points lie: a scan labelled in parts (core/labeller's
+    // SectorLabelling) fills only the sectors of its arc, which a split at half of the
+    // sectors would hand to one thread.
+    const std::uint32_t ring_points = bin_begin_[first + sectors] - bin_begin_[first];
+    int split = 0;
+    while (split < sectors && 2 * (bin_begin_[first + split] - bin_begin_[first]) < ring_points) ++split;
     parallel::fork_join(
-        helper_, [&] { fit_sectors(0, sectors / 2, here_); },
-        [&] { fit_sectors(sectors / 2, sectors, helper_scratch_); });
+        helper_, [&] { fit_sectors(0, split, here_); }, [&] { fit_sectors(split, sectors, helper_scratch_); });
     for (int s = 0; s < sectors; ++s) {
       const int b = first + s;
       const BinFit& fit = ring_fits_[static_cast<std::size_t>(s)];
