@@ -123,9 +123,9 @@ labels:
   # labels.source rules: the scan is labelled in parts, each an arc of azimuth from the scan's
   # first firing, labelled with part_margin_deg of the returns either side of it: the parts
   # before the last while the rest of the scan arrives, so that the pose waits for the last part
-  # only. Where each part ends, degrees, increasing; "" = the whole scan at its end. With the
-  # cut behind the vehicle (18000), each part and its margins must take in straight ahead (180)
-  # or behind (0 or 360), where the road is seeded. Default: "150 310".
+  # only. Where each part ends, degrees, increasing; "" = the whole scan at its end. The road is
+  # seeded straight ahead and behind (with the cut behind the vehicle, 18000: 180 and 0 or 360)
+  # and grows on from a part's margins into the next part. Default: "150 310".
   parts_deg: "150 310"
   # labels.source rules: returns either side of a part labelled with it, degrees (a segment that
   # reaches past them is named from the part it shows). Range: 0 to 90. Default: 20.

@@ -182,9 +182,9 @@ void bind(ConfigVisitor& v, DaemonConfig& c) {
             "labels.source rules: the scan is labelled in parts, each an arc of azimuth from the scan's first "
             "firing, labelled with part_margin_deg of the returns either side of it: the parts before the last "
             "while the rest of the scan arrives, so that the pose waits for the last part only. Where each part "
-            "ends, degrees, increasing; \"\" = the whole scan at its end. With the cut behind the vehicle (18000), "
-            "each part and its margins must take in straight ahead (180) or behind (0 or 360), where the road is "
-            "seeded");
+            "ends, degrees, increasing; \"\" = the whole scan at its end. The road is seeded straight ahead and "
+            "behind (with the cut behind the vehicle, 18000: 180 and 0 or 360) and grows on from a part's margins "
+            "into the next part");
     s.value("part_margin_deg", c.labels.part_margin_deg, 0.0F, 90.0F,
             "labels.source rules: returns either side of a part labelled with it, degrees (a segment that reaches "
             "past them is named from the part it shows)");
