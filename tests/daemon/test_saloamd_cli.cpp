@@ -5,6 +5,8 @@
 
 #include <chrono>
 #include <fstream>
+#include <regex>
+#include <string>
 
 #include "tests/daemon/daemon_process.hpp"
 
@@ -119,6 +121,30 @@ TEST(SaloamdCli, AShortLosslessReplayHadASensor) {
   EXPECT_EQ(run.err.find("sensor LOST"), std::string::npos) << run.err;
   EXPECT_EQ(run.err.find("pose status 0x1"), std::string::npos) << run.err;
   EXPECT_EQ(run.err.find(" 0 poses published"), std::string::npos) << run.err;
+}
+
+// Rule labels in real time: the decoder hands each scan's points to the labeller twice while
+// the scan arrives (at 170 and 330 deg), and none is lost on an idle labeller. Lossless, nothing
+// is handed over (the parts are labelled at each scan's end: the same labels).
+TEST(SaloamdCli, RuleLabelsArePartlyDoneWhileAPacedReplayArrives) {
+  SALOAM_REQUIRE_DATA(capture, "pcap_vlp16_veloview/vlp-16-test-90deg-1-50-frames.pcap");
+  SALOAM_REQUIRE_DATA(calibration, "calib_ros_velodyne/VLP16db.yaml");
+  const auto folder = test_folder("cli-parts-input");
+  const auto config = folder / "saloamd.yaml";
+  std::ofstream(config) << "can:\n  enabled: false\nudp:\n  destination: \"127.0.0.1\"\n  pose_port: "
+                        << free_udp_port() << "\n  status_port: " << free_udp_port()
+                        << "\nsensor:\n  model: vlp16\n  calibration: \"" << calibration.string()
+                        << "\"\nlabels:\n  source: rules\n";
+  const auto paced = saloamd({"--config", config.string(), "--pcap", capture.string(), "--rate", "capture"}, "parts");
+  EXPECT_EQ(paced.status, 0) << paced.err;
+  const std::regex handed(R"(labels thread while a scan arrives, per hand-over \(wall time, ([0-9]+) handed over, 0 lost\))");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(paced.err, m, handed)) << paced.err;
+  EXPECT_GE(std::stoul(m[1].str()), 90U) << paced.err;  // 50 scans, the first partial
+  const auto lossless = saloamd({"--config", config.string(), "--pcap", capture.string(), "--rate", "max"}, "parts-max");
+  EXPECT_EQ(lossless.status, 0) << lossless.err;
+  EXPECT_NE(lossless.err.find("labels thread per scan"), std::string::npos) << lossless.err;
+  EXPECT_EQ(lossless.err.find("while a scan arrives"), std::string::npos) << lossless.err;
 }
 
 // A map folder that does not exist is reported at start-up, not when the map is asked for.
