@@ -28,6 +28,16 @@ Run saloamd(const std::vector<std::string>& args, const std::string& name) {
   return {status, p.out(), p.err()};
 }
 
+// A replay's config in its own folder: CAN off, poses and status to free loopback ports, and
+// `extra` (more sections).
+std::filesystem::path replay_config(const std::string& name, const std::string& extra = "") {
+  const auto config = test_folder("cli-" + name + "-input") / "saloamd.yaml";
+  std::ofstream(config) << "can:\n  enabled: false\nudp:\n  destination: \"127.0.0.1\"\n  pose_port: " << free_udp_port()
+                        << "\n  status_port: " << free_udp_port() << "\n"
+                        << extra;
+  return config;
+}
+
 TEST(SaloamdCli, HelpAndVersion) {
   const auto help = saloamd({"--help"}, "help");
   EXPECT_EQ(help.status, 0);
@@ -92,10 +102,7 @@ TEST(SaloamdCli, AnAddressThatCannotBeBoundIsARuntimeErrorNamingIt) {
 // says that none decoded and points at sensor.model (a real HDL-32E capture read as an HDL-64E).
 TEST(SaloamdCli, AnotherSensorsPacketsPointAtTheModel) {
   SALOAM_REQUIRE_DATA(capture, "pcap_hdl32e_veloview/monterey-first-100-packets.pcap");
-  const auto folder = test_folder("cli-other-sensor-input");
-  const auto config = folder / "saloamd.yaml";
-  std::ofstream(config) << "can:\n  enabled: false\nudp:\n  destination: \"127.0.0.1\"\n  pose_port: " << free_udp_port()
-                        << "\n  status_port: " << free_udp_port() << "\n";
+  const auto config = replay_config("other-sensor");
   const auto run = saloamd({"--config", config.string(), "--pcap", capture.string(), "--rate", "max"}, "other-sensor");
   EXPECT_EQ(run.status, 0) << run.err;
   // The count is the one at the first warning (later ones are rate-limited): not checked.
@@ -109,12 +116,8 @@ TEST(SaloamdCli, AnotherSensorsPacketsPointAtTheModel) {
 TEST(SaloamdCli, AShortLosslessReplayHadASensor) {
   SALOAM_REQUIRE_DATA(capture, "pcap_hdl32e_veloview/monterey-first-100-packets.pcap");
   SALOAM_REQUIRE_DATA(calibration, "calib_ros_velodyne/32db.yaml");
-  const auto folder = test_folder("cli-short-replay-input");
-  const auto config = folder / "saloamd.yaml";
-  std::ofstream(config) << "can:\n  enabled: false\nudp:\n  destination: \"127.0.0.1\"\n  pose_port: "
-                        << free_udp_port() << "\n  status_port: " << free_udp_port()
-                        << "\nsensor:\n  model: hdl32e\n  calibration: \""
-                        << calibration.string() << "\"\n";
+  const auto config =
+      replay_config("short-replay", "sensor:\n  model: hdl32e\n  calibration: \"" + calibration.string() + "\"\n");
   const auto run = saloamd({"--config", config.string(), "--pcap", capture.string(), "--rate", "max"}, "short-replay");
   EXPECT_EQ(run.status, 0) << run.err;
   EXPECT_NE(run.err.find("status: sensor present"), std::string::npos) << run.err;
@@ -129,12 +132,8 @@ TEST(SaloamdCli, AShortLosslessReplayHadASensor) {
 TEST(SaloamdCli, RuleLabelsArePartlyDoneWhileAPacedReplayArrives) {
   SALOAM_REQUIRE_DATA(capture, "pcap_vlp16_veloview/vlp-16-test-90deg-1-50-frames.pcap");
   SALOAM_REQUIRE_DATA(calibration, "calib_ros_velodyne/VLP16db.yaml");
-  const auto folder = test_folder("cli-parts-input");
-  const auto config = folder / "saloamd.yaml";
-  std::ofstream(config) << "can:\n  enabled: false\nudp:\n  destination: \"127.0.0.1\"\n  pose_port: "
-                        << free_udp_port() << "\n  status_port: " << free_udp_port()
-                        << "\nsensor:\n  model: vlp16\n  calibration: \"" << calibration.string()
-                        << "\"\nlabels:\n  source: rules\n";
+  const auto config = replay_config(
+      "parts", "sensor:\n  model: vlp16\n  calibration: \"" + calibration.string() + "\"\nlabels:\n  source: rules\n");
   const auto paced = saloamd({"--config", config.string(), "--pcap", capture.string(), "--rate", "capture"}, "parts");
   EXPECT_EQ(paced.status, 0) << paced.err;
   const std::regex handed(R"(labels thread while a scan arrives, per hand-over \(wall time, ([0-9]+) handed over, 0 lost\))");
@@ -150,12 +149,9 @@ TEST(SaloamdCli, RuleLabelsArePartlyDoneWhileAPacedReplayArrives) {
 // A map folder that does not exist is reported at start-up, not when the map is asked for.
 TEST(SaloamdCli, AMapFolderThatDoesNotExistIsReportedAtStartUp) {
   SALOAM_REQUIRE_DATA(capture, "pcap_hdl32e_veloview/monterey-first-100-packets.pcap");
-  const auto folder = test_folder("cli-map-folder-input");
-  const auto config = folder / "saloamd.yaml";
-  const auto missing = folder / "no-such-folder";
-  std::ofstream(config) << "can:\n  enabled: false\nudp:\n  destination: \"127.0.0.1\"\n  pose_port: " << free_udp_port()
-                        << "\n  status_port: " << free_udp_port() << "\nmap:\n  path: \"" << (missing / "map.pcd").string()
-                        << "\"\n  save_on_shutdown: true\n";
+  const auto missing = test_folder("cli-map-folder-input") / "no-such-folder";
+  const auto config =
+      replay_config("map-folder", "map:\n  path: \"" + (missing / "map.pcd").string() + "\"\n  save_on_shutdown: true\n");
   const auto run = saloamd({"--config", config.string(), "--pcap", capture.string(), "--rate", "max"}, "map-folder");
   EXPECT_EQ(run.status, 0) << run.err;
   EXPECT_NE(run.err.find("map.path: the folder " + missing.string() + " does not exist"), std::string::npos) << run.err;
