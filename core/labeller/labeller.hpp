@@ -96,6 +96,14 @@ struct LabellerTimings {
   double segments_ms = 0.0;   ///< outliers, roughness, curbs, clustering, then segments (features, rules, poles) || ground classes
   double classify_ms = 0.0;   ///< label words
   double total_ms() const { return group_ms + range_image_ms + ground_ms + segments_ms + classify_ms; }
+  LabellerTimings& operator+=(const LabellerTimings& o) {
+    group_ms += o.group_ms;
+    range_image_ms += o.range_image_ms;
+    ground_ms += o.ground_ms;
+    segments_ms += o.segments_ms;
+    classify_ms += o.classify_ms;
+    return *this;
+  }
 };
 
 class RuleBasedLabeller {

@@ -8,8 +8,6 @@
 
 namespace saloam::labeller {
 namespace {
-constexpr std::uint32_t kFullTurnCdeg = 36000;
-
 std::uint32_t to_cdeg(float deg) { return static_cast<std::uint32_t>(std::lround(static_cast<double>(deg) * 100.0)); }
 }  // namespace
 
@@ -60,6 +58,7 @@ void SectorLabelling::start() {
   done_ = 0;
   next_instance_ = 1;
   timings_ = {};
+  labels_.clear();
 }
 
 std::vector<std::uint32_t> SectorLabelling::ready_at_cdeg() const {
@@ -76,7 +75,6 @@ std::size_t SectorLabelling::label_arrived(const Scan& scan, std::size_t arrived
   while (done_ + 1 < part_count() && arrived > 0) {
     const std::uint32_t context_end = core_end_cdeg_[done_] + margin_cdeg_;
     if (context_end >= kFullTurnCdeg || azimuth_from_start_cdeg(scan, arrived - 1) < context_end) break;
-    if (done_ == 0) labels_.clear();
     label_part(scan, done_, arrived);
     ++done_;
   }
@@ -95,7 +93,6 @@ void SectorLabelling::finish(const Scan& scan, std::vector<semantic::LabelWord>&
     done_ = 1;
     return;
   }
-  if (done_ == 0) labels_.clear();
   for (; done_ < part_count(); ++done_) label_part(scan, done_, scan.points.size());
   // A point that came after its part was labelled (a packet out of azimuth order) has none.
   labels_.resize(scan.points.size(), semantic::make_label(semantic::kUnlabeled));
@@ -134,12 +131,7 @@ void SectorLabelling::label_part(const Scan& scan, std::size_t part, std::size_t
   }
   if (part_scan_.points.empty()) return;
   labeller_.label(part_scan_, part_labels_, road_seeds_);
-  const LabellerTimings& t = labeller_.timings();
-  timings_.group_ms += t.group_ms;
-  timings_.range_image_ms += t.range_image_ms;
-  timings_.ground_ms += t.ground_ms;
-  timings_.segments_ms += t.segments_ms;
-  timings_.classify_ms += t.classify_ms;
+  timings_ += labeller_.timings();
   // Instance ids (movable segments) numbered on from the previous part's.
   std::uint32_t top = 0;
   for (std::size_t k = 0; k < part_index_.size(); ++k) {

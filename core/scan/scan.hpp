@@ -31,10 +31,12 @@ struct Scan {
   std::vector<LidarPoint> points;
 };
 
+/// A revolution in the units of LidarPoint::azimuth_cdeg.
+inline constexpr std::uint32_t kFullTurnCdeg = 36000;
+
 /// Azimuth of points[j] past the scan's first firing, 0.01 deg in [0, 36000): how far the head
 /// had turned when it fired (the raw block azimuths, which grow along the decoder's order).
 inline std::uint32_t azimuth_from_start_cdeg(const Scan& scan, std::size_t j) {
-  constexpr std::uint32_t kFullTurnCdeg = 36000;
   return (scan.points[j].azimuth_cdeg + kFullTurnCdeg - scan.points.front().azimuth_cdeg) % kFullTurnCdeg;
 }
 

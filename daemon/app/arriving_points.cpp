@@ -23,7 +23,7 @@ ArrivingPoints::ArrivingPoints(std::vector<std::uint32_t> hand_over_at_cdeg, std
     widest_cdeg = std::max(widest_cdeg, at - previous);
     previous = at;
   }
-  const auto piece_points = static_cast<std::size_t>(1.1 * static_cast<double>(reserve_points) * widest_cdeg / 36000.0);
+  const auto piece_points = static_cast<std::size_t>(1.1 * static_cast<double>(reserve_points) * widest_cdeg / kFullTurnCdeg);
   for (int k = 0; k < 3; ++k) {
     std::vector<LidarPoint> points(piece_points);
     points.clear();  // the capacity, touched

@@ -21,17 +21,23 @@ class NoLabels final : public ScanLabeller {
   LabelSource source() const override { return LabelSource::kNone; }
 };
 
-/// The label sidecar of a simulated capture; its words are swapped out (no copy, no allocation
-/// once the buffers coming back from the pipeline have grown to the scan size). Its records
-/// follow the capture scan by scan, so it has no warm-up.
+/// `source`'s labels of `scan` into `words`: swapped through `scratch` (no copy, no allocation
+/// once the buffers coming back from the pipeline have grown to the scan size).
+void label_into(semantic::LabelSource& source, semantic::ScanLabels& scratch, const Scan& scan,
+                std::vector<std::uint32_t>& words, preprocess::LabelKind& kind) {
+  scratch.words.swap(words);
+  source.label(scan, scratch);
+  scratch.words.swap(words);
+  kind = scratch.carries_motion ? preprocess::LabelKind::kWithMotion : preprocess::LabelKind::kWithoutMotion;
+}
+
+/// The label sidecar of a simulated capture. Its records follow the capture scan by scan, so it
+/// has no warm-up.
 class SidecarFile final : public ScanLabeller {
  public:
   explicit SidecarFile(std::unique_ptr<semantic::SidecarLabels> source) : source_(std::move(source)) {}
   LabelSource label(const Scan& scan, std::vector<std::uint32_t>& words, preprocess::LabelKind& kind) override {
-    labels_.words.swap(words);
-    source_->label(scan, labels_);
-    labels_.words.swap(words);
-    kind = labels_.carries_motion ? preprocess::LabelKind::kWithMotion : preprocess::LabelKind::kWithoutMotion;
+    label_into(*source_, labels_, scan, words, kind);
     return LabelSource::kSidecar;
   }
   LabelSource source() const override { return LabelSource::kSidecar; }
@@ -45,30 +51,20 @@ class SidecarFile final : public ScanLabeller {
 /// still does.
 class RuleLabels final : public ScanLabeller {
  public:
-  explicit RuleLabels(const settings::DaemonConfig& config)
-      : rules_([&config] {
-          labeller::LabellerConfig labeller;
-          labeller.threads = config.labels.threads;
-          return labeller;
-        }(),
-               labeller::SectorConfig{labeller::parse_core_ends_deg(config.labels.parts_deg),
-                                      config.labels.part_margin_deg}) {}
+  explicit RuleLabels(const settings::DaemonConfig& config) : rules_(settings::make_rule_labeller(config.labels)) {}
   LabelSource label(const Scan& scan, std::vector<std::uint32_t>& words, preprocess::LabelKind& kind) override {
-    labels_.words.swap(words);
-    rules_.label(scan, labels_);
-    labels_.words.swap(words);
-    kind = preprocess::LabelKind::kWithoutMotion;
+    label_into(*rules_, labels_, scan, words, kind);
     return LabelSource::kRules;
   }
-  void label_arrived(const Scan& arrived) override { rules_.label_arrived(arrived); }
-  std::vector<std::uint32_t> arrived_wanted_at_cdeg() const override { return rules_.sectors().ready_at_cdeg(); }
+  void label_arrived(const Scan& arrived) override { rules_->label_arrived(arrived); }
+  std::vector<std::uint32_t> arrived_wanted_at_cdeg() const override { return rules_->sectors().ready_at_cdeg(); }
   LabelSource source() const override { return LabelSource::kRules; }
   void warm_up(const Scan& scan, std::vector<std::uint32_t>& words, preprocess::LabelKind& kind) override {
     label(scan, words, kind);
   }
 
  private:
-  labeller::RuleBasedSource rules_;
+  std::unique_ptr<labeller::RuleBasedSource> rules_;
   semantic::ScanLabels labels_;
 };
 

@@ -5,7 +5,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/labeller/sector_labelling.hpp"
 #include "daemon/settings/method_config.hpp"
 #include "daemon/settings/yaml_visitors.hpp"
 #include "drivers/source/ipv4.hpp"
@@ -346,6 +345,13 @@ std::filesystem::path resolve(const DaemonConfig& config, const std::string& pat
   if (path.empty()) return {};
   const std::filesystem::path p(path);
   return p.is_absolute() || config.base_dir.empty() ? p : config.base_dir / p;
+}
+
+std::unique_ptr<labeller::RuleBasedSource> make_rule_labeller(const LabelsConfig& labels) {
+  labeller::LabellerConfig config;
+  config.threads = labels.threads;
+  return std::make_unique<labeller::RuleBasedSource>(
+      config, labeller::SectorConfig{labeller::parse_core_ends_deg(labels.parts_deg), labels.part_margin_deg});
 }
 
 }  // namespace saloam::settings

@@ -5,9 +5,11 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "core/labeller/label_source_factory.hpp"
 #include "core/pipeline/pipeline.hpp"
 #include "core/ring/full_policy.hpp"
 #include "daemon/config/yaml_reader.hpp"
@@ -156,5 +158,9 @@ std::vector<std::pair<std::string, std::string>> flatten(const DaemonConfig& con
 
 /// A path from the config resolved against its folder ("" stays "").
 std::filesystem::path resolve(const DaemonConfig& config, const std::string& path);
+
+/// The rule-based labeller as `labels` sets it (its threads and parts): saloamd's, and
+/// saloam-run's, which gives its poses.
+std::unique_ptr<labeller::RuleBasedSource> make_rule_labeller(const LabelsConfig& labels);
 
 }  // namespace saloam::settings

@@ -143,11 +143,7 @@ std::optional<std::uint32_t> stage_threads(const Options& o) {
 std::unique_ptr<saloam::semantic::LabelSource> make_labeller(const Options& o,
                                                              const saloam::settings::LabelsConfig& labels) {
   if (chosen_labels(o) != "rules") return nullptr;
-  saloam::labeller::LabellerConfig labeller;
-  labeller.threads = labels.threads;
-  return std::make_unique<saloam::labeller::RuleBasedSource>(
-      labeller, saloam::labeller::SectorConfig{saloam::labeller::parse_core_ends_deg(labels.parts_deg),
-                                               labels.part_margin_deg});
+  return saloam::settings::make_rule_labeller(labels);
 }
 
 // --label-parts: config (the config's labels.parts_deg), whole, or part ends in degrees.
